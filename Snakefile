@@ -1,0 +1,16 @@
+# cablefk: replication of the LoLiMoT forward-kinematics paper, from config.yaml.
+# `snakemake --cores all` builds every figure and table; `snakemake --cores 2 figures/<name>.png`
+# builds one figure and only what it needs. See README.md.
+import os
+
+configfile: os.path.join(workflow.basedir, "config.yaml")
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/geometry.smk"
+
+
+rule all:
+    default_target: True
+    input:
+        ALL_TARGETS,

@@ -1,0 +1,79 @@
+"""Writing tables and figures the way every rule does: atomically, CSV with a Markdown twin.
+
+Atomic writes (to a temporary file in the same folder, then ``os.replace``) mean a job killed
+half-way never leaves a partial file that a rerun would trust.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from collections.abc import Iterator
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+
+
+@contextmanager
+def atomic_path(path: str | Path) -> Iterator[Path]:
+    """Yield a temporary path beside ``path``; move it into place only if the block succeeds."""
+    target = Path(path)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=target.suffix)
+    os.close(fd)
+    try:
+        yield Path(tmp)
+        os.replace(tmp, target)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+
+
+def markdown_table(df: pd.DataFrame, floatfmt: str = ".4g") -> str:
+    """A GitHub Markdown table of ``df`` (no index), numbers formatted with ``floatfmt``."""
+
+    def fmt(value: Any) -> str:
+        if isinstance(value, float):
+            return "" if pd.isna(value) else format(value, floatfmt)
+        return str(value).replace("|", "\\|")
+
+    header = "| " + " | ".join(str(c) for c in df.columns) + " |"
+    rule = "|" + "|".join("---" for _ in df.columns) + "|"
+    rows = ["| " + " | ".join(fmt(v) for v in row) + " |" for row in df.itertuples(index=False)]
+    return "\n".join([header, rule, *rows]) + "\n"
+
+
+def write_table(df: pd.DataFrame, csv_path: str | Path, title: str = "", notes: str = "",
+                md_path: str | Path | None = None, floatfmt: str = ".4g") -> None:
+    """Write ``df`` as CSV and its Markdown twin (same stem, ``.md``), both atomically.
+
+    ``title`` becomes the Markdown heading and ``notes`` a paragraph under the table.
+    """
+    csv_path = Path(csv_path)
+    md_path = Path(md_path) if md_path is not None else csv_path.with_suffix(".md")
+    with atomic_path(csv_path) as tmp:
+        df.to_csv(tmp, index=False, lineterminator="\n")
+    parts = [f"# {title}\n" if title else "", markdown_table(df, floatfmt)]
+    if notes:
+        parts.append("\n" + notes.strip() + "\n")
+    write_text("\n".join(p for p in parts if p), md_path)
+
+
+def write_text(text: str, path: str | Path) -> None:
+    """Write text atomically."""
+    with atomic_path(path) as tmp:
+        tmp.write_text(text)
+
+
+def write_json(obj: Any, path: str | Path) -> None:
+    """Write JSON atomically, keys sorted and indented so files diff well and are byte-stable."""
+    write_text(json.dumps(obj, indent=1, sort_keys=True) + "\n", path)
+
+
+def save_figure(fig: Any, path: str | Path, dpi: int = 150) -> None:
+    """Save a matplotlib figure as PNG atomically, without a timestamp in its metadata."""
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=dpi, format="png", metadata={"Software": None})
