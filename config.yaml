@@ -1,6 +1,11 @@
 # cablefk: the paper's setup. SI units throughout (m, kg, s, rad unless a key says _deg).
 # Every decision where the paper is ambiguous is explained in reports/assumptions.md.
 
+figures:                # poses used only for the drawings of Figs. 1 and 8
+  example_position: [0.03, -0.04, 0.10]   # m, Fig. 1
+  example_angles_deg: [10, -8, 15]        # alpha, beta, gamma in deg, Fig. 1
+  home_position: [0.0, 0.0, 0.10]         # m, Fig. 8 (zero angles)
+
 seed: 20261213          # root of every random draw (numpy Generator, spawned per use)
 angle_limit_deg: 45     # reachable workspace: |alpha|, |beta|, |gamma| <= 45 deg (Sec. 3, eq. 5)
 

@@ -79,7 +79,9 @@ def angles_from_rotation(rot: ArrayLike) -> FloatArray:
 def _as_points(value: Any, name: str) -> FloatArray:
     arr = np.array(value, dtype=float)
     if arr.ndim != 2 or arr.shape[1] != 3 or arr.shape[0] < 1:
-        raise ValueError(f"robot.{name}: expected a list of [x, y, z] points, got shape {arr.shape}")
+        raise ValueError(
+            f"robot.{name}: expected a list of [x, y, z] points, got shape {arr.shape}"
+        )
     if not np.all(np.isfinite(arr)):
         raise ValueError(f"robot.{name}: contains NaN or infinite values")
     return arr
@@ -194,7 +196,7 @@ class Robot:
         return p[..., None, :3] + np.einsum("...jk,ik->...ij", rot, self.attachments)
 
     def cable_vectors(self, poses: ArrayLike) -> FloatArray:
-        """Cable vectors ``l_i = a_i - c - R b_i`` from ``B_i`` to ``A_i`` (eq. 1), ``(..., n, 3)``."""
+        """Cable vectors ``l_i = a_i - c - R b_i``, from ``B_i`` to ``A_i`` (eq. 1), (..., n, 3)."""
         return self.anchors - self.attachment_points(poses)
 
     def ik(self, poses: ArrayLike) -> FloatArray:

@@ -1,0 +1,56 @@
+"""Shared fixtures: the paper's robot and other robots, so every test can run on several."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from cablefk.robot import Robot
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def load_repo_config() -> dict:
+    """The committed config.yaml (the paper's setup)."""
+    with open(REPO / "config.yaml") as fh:
+        return yaml.safe_load(fh)
+
+
+def paper_robot() -> Robot:
+    return Robot.from_config(load_repo_config()["robot"])
+
+
+def three_cable_robot() -> Robot:
+    """Three anchors on a triangle, attachments on a smaller triangle, off the COM plane."""
+    ang = np.deg2rad([90.0, 210.0, 330.0])
+    anchors = np.c_[0.3 * np.cos(ang), 0.3 * np.sin(ang), np.full(3, 0.4)]
+    attachments = np.c_[0.03 * np.cos(ang), 0.03 * np.sin(ang), np.full(3, 0.01)]
+    return Robot(anchors=anchors, attachments=attachments, mass=0.4,
+                 inertia=[0.002, 0.002, 0.003])
+
+
+def uneven_robot() -> Robot:
+    """Four anchors at different heights, attachments above and below the COM."""
+    anchors = [[-0.2, 0.25, 0.30], [0.22, 0.2, 0.36], [0.18, -0.24, 0.28], [-0.25, -0.2, 0.33]]
+    attachments = [[-0.02, 0.015, 0.01], [0.02, 0.02, -0.005], [0.015, -0.02, 0.008],
+                   [-0.02, -0.015, -0.01]]
+    return Robot(anchors=anchors, attachments=attachments, mass=1.1,
+                 inertia=[0.01, 0.012, 0.008], gravity=9.80665)
+
+
+ROBOTS = {"paper": paper_robot, "three_cable": three_cable_robot, "uneven": uneven_robot}
+
+
+@pytest.fixture(params=sorted(ROBOTS), ids=sorted(ROBOTS))
+def any_robot(request) -> Robot:
+    """The paper's robot and two others (a 3-cable one, one with anchors at different heights)."""
+    return ROBOTS[request.param]()
+
+
+@pytest.fixture
+def robot() -> Robot:
+    """The paper's robot (Table 1 with the erratum corrected)."""
+    return paper_robot()

@@ -1,0 +1,74 @@
+"""Fig. 1: the kinematic model from the config geometry (frames G, E; a_i, b_i, l_i, s_i)."""
+
+import numpy as np
+
+from cablefk import io, plots
+from cablefk.robot import Robot, rotation
+
+
+def arrow(ax, start, vec, color, label=None, lw=1.2):
+    ax.quiver(*start, *vec, color=color, lw=lw, arrow_length_ratio=0.12)
+    if label:
+        ax.text(*(np.asarray(start) + 0.55 * np.asarray(vec)), label, color=color, fontsize=8)
+
+
+def draw(ax, robot, pose, scale, zoomed):
+    """Draw frames and vectors; ``zoomed`` shows the EE-level vectors large."""
+    c, rot = pose[:3], rotation(pose[3:])
+    attach = robot.attachment_points(pose)
+    if not zoomed:
+        for k, name in enumerate("xyz"):
+            arrow(ax, np.zeros(3), np.eye(3)[k] * scale, "k", f"${name}_G$", lw=1.6)
+        ax.text(0, 0, 0, "  G", fontsize=9)
+    for k, name in enumerate("xyz"):
+        arrow(ax, c, rot[:, k] * scale * (2.0 if zoomed else 0.5), "C3", f"${name}_E$")
+    for i in range(robot.n_cables):
+        a, b = robot.anchors[i], attach[i]
+        alpha = 1.0 if i == 0 else 0.35
+        s = (a - b) / np.linalg.norm(a - b)
+        if zoomed:
+            arrow(ax, c, b - c, "C2", f"$b_{i + 1}$", lw=1.5)
+            arrow(ax, b, s * scale * 3, "C1", f"$s_{i + 1}$", lw=1.5)
+            continue
+        ax.plot(*np.c_[np.zeros(3), a], color="C0", alpha=alpha, lw=1, ls="--")
+        ax.plot(*np.c_[b, a], color="0.3", alpha=alpha, lw=1.2)
+        ax.scatter(*a, color="k", marker="s", s=14)
+        ax.text(*a, f" $A_{i + 1}$", fontsize=8)
+        if i == 0:
+            ax.text(*(0.5 * a), "$a_1$", color="C0")
+            ax.text(*((b + a) / 2), "  $l_1$", color="0.3")
+    ax.plot(*np.vstack([attach, attach[:1]]).T, color="C2", lw=1.5)
+    ax.scatter(*c, color="C3", s=12)
+    ax.text(*c, "  E", color="C3", fontsize=8)
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_zlabel("z (m)")
+    ax.view_init(elev=20, azim=-40)
+
+
+def main(sm) -> None:
+    robot = Robot.from_config(sm.params.robot)
+    pose = np.r_[sm.params.figure["example_position"],
+                 np.deg2rad(sm.params.figure["example_angles_deg"])]
+    c = pose[:3]
+    attach = robot.attachment_points(pose)
+    scale = np.ptp(robot.anchors, axis=0).max() * 0.25
+
+    fig = plots.plt.figure(figsize=(11, 5.2))
+    whole = fig.add_subplot(1, 2, 1, projection="3d")
+    zoom = fig.add_subplot(1, 2, 2, projection="3d")
+    draw(whole, robot, pose, scale, zoomed=False)
+    draw(zoom, robot, pose, scale * 0.12, zoomed=True)
+    plots.set_equal_3d(whole, np.vstack([robot.anchors, attach, np.zeros((1, 3))]))
+    reach = np.ptp(robot.attachments, axis=0).max() * 1.6 + 1e-3
+    plots.set_equal_3d(zoom, np.vstack([c - reach, c + reach]))
+    whole.set_title("whole robot: frame G, anchors $a_i$, cables $l_i$", fontsize=9)
+    zoom.set_title("end-effector: frame E, attachments $b_i$, unit vectors $s_i$", fontsize=9)
+    ang = sm.params.figure["example_angles_deg"]
+    fig.suptitle("Fig. 1 (reproduced): kinematic model, eq. 1  $c = -l_i + a_i - R b_i$;  "
+                 f"c = {np.round(c, 3).tolist()} m, (α, β, γ) = {ang} deg", fontsize=10)
+    io.save_figure(fig, sm.output[0])
+    plots.close(fig)
+
+
+main(snakemake)  # noqa: F821
