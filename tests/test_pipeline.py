@@ -1,0 +1,139 @@
+"""The whole pipeline on the smoke config: outputs, determinism, a cluster executor, resume.
+
+The smoke config (tests/smoke_config.yaml) is merged over config.yaml and shrinks every size.
+Runs go into temporary working directories (``--directory``), never into the repository's
+figures/ and reports/.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from .conftest import REPO
+
+SNAKEMAKE = str(Path(sys.executable).with_name("snakemake"))
+SMOKE = REPO / "tests" / "smoke_config.yaml"
+#: Columns that hold wall-clock measurements; everything else must be byte-stable.
+TIMING_COLUMN = re.compile(r"(_s|_ms|_us|_per_s|seconds|speedup|ratio|wall.*)$")
+#: Files that exist to record timings or the machine; compared for presence only.
+TIMING_FILE = re.compile(r"(performance|provenance|benchmarks|report\.html)")
+
+
+def snakemake_cmd(workdir: Path, *extra: str) -> list[str]:
+    return [SNAKEMAKE, "-s", str(REPO / "Snakefile"), "--directory", str(workdir),
+            "--configfile", str(SMOKE), "--cores", "2", "--rerun-incomplete", "--quiet",
+            "rules", *extra]
+
+
+def run_pipeline(workdir: Path, *extra: str, timeout: float = 600) -> None:
+    workdir.mkdir(parents=True, exist_ok=True)
+    proc = subprocess.run(snakemake_cmd(workdir, *extra), cwd=workdir, capture_output=True,
+                          text=True, timeout=timeout)
+    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-5000:]
+
+
+def tree_digest(path: Path) -> dict[str, str]:
+    """sha256 of every file under ``path`` (relative name -> digest)."""
+    if not path.exists():
+        return {}
+    return {str(p.relative_to(path)): hashlib.sha256(p.read_bytes()).hexdigest()
+            for p in sorted(path.rglob("*")) if p.is_file()}
+
+
+def comparable_outputs(workdir: Path) -> dict[str, object]:
+    """Datasets, models and tables of a run, with timing columns dropped."""
+    out: dict[str, object] = {}
+    for p in sorted(workdir.glob("results/**/*")) + sorted(workdir.glob("reports/*")):
+        rel = str(p.relative_to(workdir))
+        if not p.is_file() or TIMING_FILE.search(rel) or p.name.startswith("."):
+            continue
+        if p.suffix == ".csv":
+            df = pd.read_csv(p)
+            out[rel] = df.drop(columns=[c for c in df.columns if TIMING_COLUMN.search(str(c))])
+        elif p.suffix in {".parquet", ".json", ".xml"}:
+            out[rel] = hashlib.sha256(p.read_bytes()).hexdigest()
+    return out
+
+
+def assert_same_outputs(a: Path, b: Path) -> None:
+    left, right = comparable_outputs(a), comparable_outputs(b)
+    assert sorted(left) == sorted(right)
+    for name, value in left.items():
+        if isinstance(value, pd.DataFrame):
+            pd.testing.assert_frame_equal(value, right[name], check_exact=True, obj=name)
+        else:
+            assert value == right[name], f"{name} differs between runs"
+
+
+@pytest.fixture(scope="session")
+def smoke_run(tmp_path_factory) -> Path:
+    """One local run of the smoke pipeline; the repository's outputs must stay untouched."""
+    before = {d: tree_digest(REPO / d) for d in ("figures", "reports")}
+    workdir = tmp_path_factory.mktemp("smoke_local")
+    started = time.perf_counter()
+    run_pipeline(workdir)
+    elapsed = time.perf_counter() - started
+    print(f"smoke pipeline wall time: {elapsed:.1f} s")
+    assert {d: tree_digest(REPO / d) for d in ("figures", "reports")} == before
+    return workdir
+
+
+def expected_targets(workdir: Path) -> list[str]:
+    """The inputs of `rule all` for the smoke config, read from the dry-run summary."""
+    proc = subprocess.run([*snakemake_cmd(workdir)[:-2], "--summary"], cwd=workdir,
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    lines = [ln.split("\t") for ln in proc.stdout.splitlines()[1:] if ln.strip()]
+    return [cols[0] for cols in lines if cols[0].startswith(("figures/", "reports/"))]
+
+
+@pytest.mark.slow
+def test_smoke_pipeline_builds_every_target(smoke_run):
+    targets = expected_targets(smoke_run)
+    assert "figures/fig01_kinematic_model.png" in targets
+    for target in targets:
+        path = smoke_run / target
+        assert path.is_file() and path.stat().st_size > 0, target
+    # Nothing left to do: the DAG is complete and consistent.
+    proc = subprocess.run([*snakemake_cmd(smoke_run)[:-2], "-n"], cwd=smoke_run,
+                          capture_output=True, text=True, timeout=120)
+    assert "Nothing to be done" in proc.stdout + proc.stderr
+
+
+@pytest.mark.slow
+def test_cluster_executor_after_interrupt_gives_the_same_bytes(smoke_run, tmp_path):
+    """Kill a cluster-generic run part-way, resume it, and compare with the local run.
+
+    Each job runs as its own process from its job script (``bash`` stands in for the batch
+    system's submit command), as on a cluster; the interrupted run must resume to outputs
+    equal to the uninterrupted local run's.
+    """
+    workdir = tmp_path / "smoke_cluster"
+    workdir.mkdir()
+    extra = ("--executor", "cluster-generic", "--cluster-generic-submit-cmd", "bash",
+             "--jobs", "2")
+    proc = subprocess.Popen(snakemake_cmd(workdir, *extra), cwd=workdir,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and proc.poll() is None:
+        if any(p.suffix != ".tsv" for p in (workdir / "results").rglob("*") if p.is_file()):
+            break
+        time.sleep(0.2)
+    if proc.poll() is None:
+        os.killpg(proc.pid, signal.SIGTERM)
+        proc.wait(timeout=60)
+    shutil.rmtree(workdir / ".snakemake" / "locks", ignore_errors=True)
+    run_pipeline(workdir, *extra)
+    assert_same_outputs(smoke_run, workdir)
