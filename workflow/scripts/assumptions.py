@@ -1,0 +1,15 @@
+"""reports/assumptions.md: the decision log rendered with the values this run used."""
+
+import yaml
+
+from cablefk import assumptions, io
+
+
+def main(sm) -> None:
+    with open(sm.input.decisions) as fh:
+        doc = yaml.safe_load(fh)
+    text = assumptions.render(doc["entries"], sm.params.config, intro=doc.get("intro", ""))
+    io.write_text(text, sm.output[0])
+
+
+main(snakemake)  # noqa: F821
