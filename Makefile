@@ -18,9 +18,15 @@ $(STAMP): pyproject.toml requirements.lock
 	$(BIN)/python -m pip install --quiet --progress-bar off --no-deps --no-build-isolation -e .
 	touch $(STAMP)
 
+# A run that starts without results/ is a full rebuild: its wall time goes into
+# reports/provenance.json (a partial rerun keeps the last full rebuild's figure).
 reproduce: $(STAMP)
-	$(BIN)/snakemake --cores $(CORES) --configfile config.yaml --rerun-triggers mtime params input code
-	$(BIN)/snakemake --cores 1 --configfile config.yaml --report reports/report.html
+	@full=1; [ -d results ] && full=0; started=$$($(BIN)/python -c 'import time; print(time.time())'); \
+	prev=$$(mktemp); cp reports/provenance.json $$prev 2>/dev/null || true; \
+	$(BIN)/snakemake --cores $(CORES) --configfile config.yaml && \
+	$(BIN)/python -m cablefk.provenance stamp reports/provenance.json --started $$started --full $$full --previous $$prev && \
+	$(BIN)/snakemake --cores 1 --configfile config.yaml --report reports/report.html; \
+	status=$$?; rm -f $$prev; exit $$status
 
 test: $(STAMP)
 	$(BIN)/ruff check src tests workflow

@@ -22,6 +22,21 @@ def repo_path(relative):
     return os.path.join(REPO, relative)
 
 
+# Benchmark files of every rule, collected into reports/provenance.json. A rule with wildcards
+# registers its pattern here too; its stage appends the expanded paths to EXTRA_BENCHMARKS.
+BENCHMARKS = []
+EXTRA_BENCHMARKS = []
+
+
 def bench(name):
     """Path of the Snakemake benchmark file of a rule (collected into provenance)."""
-    return f"results/benchmarks/{name}.tsv"
+    path = f"results/benchmarks/{name}.tsv"
+    BENCHMARKS.append(path)
+    return path
+
+
+def all_benchmarks(exclude=()):
+    """Every concrete benchmark file of the workflow except those of ``exclude`` rules."""
+    skip = {f"results/benchmarks/{name}.tsv" for name in exclude}
+    files = [b for b in BENCHMARKS if "{" not in b] + EXTRA_BENCHMARKS
+    return sorted(set(files) - skip)

@@ -21,3 +21,27 @@ rule assumptions:
 localrules: assumptions
 
 ALL_TARGETS += ["reports/assumptions.md"]
+
+
+rule provenance:
+    input:
+        targets=lambda wc: [t for t in ALL_TARGETS if t != "reports/provenance.json"],
+        benchmarks=lambda wc: all_benchmarks(exclude=["provenance"]),
+    output:
+        "reports/provenance.json",
+    params:
+        config=config,
+        repo=REPO,
+    threads: 1
+    resources:
+        mem_mb=300,
+        runtime=2,
+    benchmark:
+        bench("provenance")
+    script:
+        "../scripts/provenance.py"
+
+
+localrules: provenance
+
+ALL_TARGETS += ["reports/provenance.json"]

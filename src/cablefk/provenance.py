@@ -1,0 +1,132 @@
+"""Provenance of a pipeline run: commit, config hash, package versions, machine, rule wall times.
+
+``collect`` builds the record a rule writes to ``reports/provenance.json``. The wall time of a
+whole rebuild from nothing can only be known once the run is over, so ``make reproduce`` adds
+it afterwards with ``python -m cablefk.provenance stamp`` (and keeps the last full rebuild's
+value when a partial rerun rewrites the file).
+"""
+
+from __future__ import annotations
+
+import argparse
+import hashlib
+import json
+import os
+import platform
+import subprocess
+import time
+from collections.abc import Iterable, Mapping
+from importlib import metadata
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+
+from cablefk import io
+
+PACKAGES = ("cablefk", "numpy", "scipy", "pandas", "pyarrow", "matplotlib", "mujoco", "cvxpy",
+            "clarabel", "scikit-learn", "snakemake", "jsonschema", "pyyaml")
+
+
+def config_hash(config: Mapping[str, Any]) -> str:
+    """sha256 of the config as canonical JSON (key order and formatting do not matter)."""
+    return hashlib.sha256(json.dumps(config, sort_keys=True).encode()).hexdigest()
+
+
+def git_commit(repo: str | Path) -> dict[str, Any]:
+    """The commit of ``repo`` and whether its tracked files differ from it."""
+    def git(*args: str) -> str:
+        return subprocess.run(["git", "-C", str(repo), *args], capture_output=True, text=True,
+                              check=True).stdout.strip()
+    try:
+        return {"commit": git("rev-parse", "HEAD"),
+                "dirty": bool(git("status", "--porcelain", "--untracked-files=no"))}
+    except (subprocess.CalledProcessError, FileNotFoundError):
+        return {"commit": None, "dirty": None}
+
+
+def package_versions(names: Iterable[str] = PACKAGES) -> dict[str, str | None]:
+    out: dict[str, str | None] = {}
+    for name in names:
+        try:
+            out[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            out[name] = None
+    return out
+
+
+def machine() -> dict[str, Any]:
+    mem = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES") if hasattr(os, "sysconf") \
+        else None
+    return {"platform": platform.platform(), "python": platform.python_version(),
+            "processor": platform.machine(), "cpus": os.cpu_count(),
+            "memory_gib": round(mem / 2**30, 1) if mem else None}
+
+
+def rule_wall_times(benchmark_files: Iterable[str | Path]) -> dict[str, dict[str, float]]:
+    """Wall time (s) and peak memory (MB) per benchmark file, keyed by the file's stem."""
+    out = {}
+    for path in sorted(map(Path, benchmark_files)):
+        row = pd.read_csv(path, sep="\t").iloc[-1]
+        out[path.stem] = {"wall_s": round(float(row["s"]), 3),
+                          "max_rss_mb": _number(row.get("max_rss"))}
+    return out
+
+
+def _number(value: Any) -> float | None:
+    try:
+        return round(float(value), 1)
+    except (TypeError, ValueError):
+        return None
+
+
+def collect(config: Mapping[str, Any], benchmark_files: Iterable[str | Path],
+            repo: str | Path) -> dict[str, Any]:
+    """The provenance record of a run (see module docstring)."""
+    walls = rule_wall_times(benchmark_files)
+    return {
+        "git": git_commit(repo),
+        "config_sha256": config_hash(config),
+        "packages": package_versions(),
+        "machine": machine(),
+        "rules": walls,
+        "sum_of_rule_wall_s": round(sum(v["wall_s"] for v in walls.values()), 3),
+    }
+
+
+def stamp(path: str | Path, started: float, full: bool, previous: str | Path | None) -> None:
+    """Add ``full_rebuild_wall_s`` to the provenance file after a run.
+
+    Args:
+        path: ``reports/provenance.json``.
+        started: the run's start, seconds since the epoch.
+        full: True when the run started from nothing (no ``results/``).
+        previous: a copy of the provenance file from before the run, whose full-rebuild
+            time is kept when this run was partial.
+    """
+    record = json.loads(Path(path).read_text())
+    if full:
+        record["full_rebuild_wall_s"] = round(time.time() - started, 1)
+        record["full_rebuild_date"] = time.strftime("%Y-%m-%d", time.gmtime())
+    elif previous and Path(previous).is_file() and Path(previous).stat().st_size:
+        old = json.loads(Path(previous).read_text())
+        for key in ("full_rebuild_wall_s", "full_rebuild_date"):
+            if key in old:
+                record[key] = old[key]
+    io.write_json(record, path)
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(prog="python -m cablefk.provenance")
+    sub = parser.add_subparsers(dest="command", required=True)
+    st = sub.add_parser("stamp", help="add the full-rebuild wall time to a provenance file")
+    st.add_argument("path")
+    st.add_argument("--started", type=float, required=True, help="start time, epoch seconds")
+    st.add_argument("--full", type=int, choices=(0, 1), required=True)
+    st.add_argument("--previous", default=None)
+    args = parser.parse_args(argv)
+    stamp(args.path, args.started, bool(args.full), args.previous)
+
+
+if __name__ == "__main__":
+    main()
