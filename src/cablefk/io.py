@@ -37,7 +37,11 @@ def markdown_table(df: pd.DataFrame, floatfmt: str = ".4g") -> str:
 
     def fmt(value: Any) -> str:
         if isinstance(value, float):
-            return "" if pd.isna(value) else format(value, floatfmt)
+            if pd.isna(value):
+                return ""
+            if value.is_integer() and abs(value) < 1e15:
+                return str(int(value))  # counts stay readable: 35000, not 3.5e+04
+            return format(value, floatfmt)
         return str(value).replace("|", "\\|")
 
     header = "| " + " | ".join(str(c) for c in df.columns) + " |"
@@ -77,3 +81,30 @@ def save_figure(fig: Any, path: str | Path, dpi: int = 150) -> None:
     """Save a matplotlib figure as PNG atomically, without a timestamp in its metadata."""
     with atomic_path(path) as tmp:
         fig.savefig(tmp, dpi=dpi, format="png", metadata={"Software": None})
+
+
+@contextmanager
+def rule_log(sm: Any) -> Iterator[None]:
+    """Send a rule script's stderr (warnings, progress bars, tracebacks) to its ``log:`` file.
+
+    On a cluster the job's terminal is gone; the log keeps what the job said. A rule without a
+    log directive runs unchanged.
+    """
+    import sys
+    import traceback
+
+    logs = list(getattr(sm, "log", []) or [])
+    if not logs:
+        yield
+        return
+    Path(logs[0]).parent.mkdir(parents=True, exist_ok=True)
+    saved = sys.stderr
+    with open(logs[0], "w") as fh:
+        sys.stderr = fh
+        try:
+            yield
+        except BaseException:
+            traceback.print_exc(file=fh)
+            raise
+        finally:
+            sys.stderr = saved

@@ -1,0 +1,125 @@
+"""cablefk.dataset: shards of settled sweeps, merged, split, summarised (smoke config)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+
+from cablefk import dataset, sim, sweeps
+from cablefk.robot import Robot
+
+from .conftest import REPO, load_repo_config
+
+
+def smoke_config() -> dict:
+    """config.yaml with tests/smoke_config.yaml merged over it (as Snakemake does)."""
+    cfg = load_repo_config()
+    with open(REPO / "tests" / "smoke_config.yaml") as fh:
+        smoke = yaml.safe_load(fh)
+
+    def merge(base: dict, over: dict) -> None:
+        for key, value in over.items():
+            if isinstance(value, dict) and isinstance(base.get(key), dict):
+                merge(base[key], value)
+            else:
+                base[key] = value
+
+    merge(cfg, smoke)
+    return cfg
+
+
+@pytest.fixture(scope="module")
+def smoke():
+    cfg = smoke_config()
+    robot = Robot.from_config(cfg["robot"])
+    sweep_params = sweeps.SweepParams.from_config(cfg["sweeps"])
+    sim_params = sim.SimParams.from_config(cfg["sim"])
+    params = dataset.DatasetParams.from_config(cfg["dataset"])
+    shards = [dataset.settle_sweeps(robot, sweep_params, sim_params,
+                                    dataset.shard_sweeps(sweep_params.n_sweeps, params.shards, k))
+              for k in range(params.shards)]
+    merged = dataset.assign_split(dataset.merge_shards(shards), params, cfg["seed"],
+                                  cfg["angle_limit_deg"])
+    return cfg, robot, sweep_params, sim_params, params, shards, merged
+
+
+def test_smoke_dataset_has_the_documented_columns_and_split(smoke):
+    cfg, robot, sweep_params, _, params, _, df = smoke
+    assert list(df.columns) == dataset.columns(robot.n_cables)
+    assert {"l1", "l4", "tension4", "commanded_z", "split"} <= set(df.columns)
+    assert len(df) == sweep_params.n_samples
+    assert (df["split"] == "train").sum() == params.n_train
+    assert (df["split"] == "test").sum() == params.n_test
+    kept = dataset.kept_mask(df, cfg["angle_limit_deg"])
+    assert set(df.loc[kept, "split"]) <= {"train", "test", "spare"}
+    assert (df.loc[~kept, "split"] == "dropped").all()
+    assert df.loc[df["converged"], "residual"].max() < 1e-6
+    commanded = df[["commanded_x", "commanded_y", "commanded_z"]].to_numpy()
+    np.testing.assert_allclose(df[["l1", "l2", "l3", "l4"]].to_numpy(),
+                               robot.ik(np.c_[commanded, np.zeros((len(df), 3))]))
+
+
+def test_results_do_not_depend_on_the_shard_count(smoke):
+    _, robot, sweep_params, sim_params, _, shards, _ = smoke
+    whole = dataset.settle_sweeps(robot, sweep_params, sim_params, range(sweep_params.n_sweeps))
+    pd.testing.assert_frame_equal(dataset.merge_shards(shards), whole, check_exact=True)
+
+
+def test_split_is_seeded_and_reproducible(smoke):
+    cfg, _, _, _, params, shards, df = smoke
+    again = dataset.assign_split(dataset.merge_shards(shards), params, cfg["seed"],
+                                 cfg["angle_limit_deg"])
+    assert again["split"].tolist() == df["split"].tolist()
+    other = dataset.assign_split(dataset.merge_shards(shards), params, cfg["seed"] + 1,
+                                 cfg["angle_limit_deg"])
+    assert other["split"].tolist() != df["split"].tolist()
+
+
+def test_too_few_kept_samples_is_an_error_naming_the_keys(smoke):
+    cfg, _, _, _, _, shards, _ = smoke
+    greedy = dataset.DatasetParams(shards=2, n_train=10_000, n_test=10)
+    with pytest.raises(ValueError, match="dataset.n_train"):
+        dataset.assign_split(dataset.merge_shards(shards), greedy, cfg["seed"], 45)
+
+
+def test_summary_counts_add_up(smoke):
+    cfg, robot, _, _, params, _, df = smoke
+    table = dataset.summary(df, cfg["angle_limit_deg"], robot.n_cables).set_index("quantity")
+    value = table["value"]
+    assert value["samples made (commanded)"] == len(df)
+    assert (value["kept (converged, angles within limit)"] + value["dropped by the angle filter"]
+            + value["not converged"]) == len(df)
+    assert value["split train"] == params.n_train
+    taut = sum(value[f"converged with {k} taut cables"] for k in range(robot.n_cables + 1))
+    assert taut == df["converged"].sum()
+    assert 0 < value["commanded-to-settled shift, kept: mean"] \
+        <= value["commanded-to-settled shift, kept: max"]
+
+
+def test_parquet_is_written_atomically(tmp_path, smoke):
+    df = smoke[-1]
+    target = tmp_path / "dataset.parquet"
+    dataset.write_parquet(df, target)
+    pd.testing.assert_frame_equal(pd.read_parquet(target), df)
+
+    class Boom(Exception):
+        pass
+
+    bad = df.copy()
+    bad["converged"] = [Boom() for _ in range(len(bad))]  # pyarrow cannot write this
+    with pytest.raises(Exception):  # noqa: B017 (pyarrow's own error type)
+        dataset.write_parquet(bad, tmp_path / "partial.parquet")
+    assert not (tmp_path / "partial.parquet").exists()
+    assert [p.name for p in tmp_path.iterdir()] == ["dataset.parquet"]
+
+
+def test_shard_sweeps_partition_the_layers():
+    parts = [dataset.shard_sweeps(27, 8, k) for k in range(8)]
+    assert np.array_equal(np.concatenate(parts), np.arange(27))
+    assert max(map(len, parts)) - min(map(len, parts)) <= 1
+    with pytest.raises(ValueError, match="shard"):
+        dataset.shard_sweeps(27, 8, 8)
+    with pytest.raises(ValueError, match="dataset.shards"):
+        dataset.DatasetParams(shards=0, n_train=1, n_test=1)

@@ -1,0 +1,158 @@
+# The simulated robot and the dataset (cablefk.sim, cablefk.sweeps, cablefk.dataset):
+# the MJCF model, IK layer sweeps settled in MuJoCo in shards, the merged and split dataset,
+# its summary, Figs. 2 and 6, and the settling benchmark.
+
+# The sim keys the settler reads; the figure and benchmark sub-sections are left out so that
+# changing them does not rerun the dataset.
+SIM_SETTLE = {k: v for k, v in config.get("sim", {}).items()
+              if k not in ("settling_figure", "benchmark")}
+DATASET_SHARDS = [f"results/dataset/shard_{k:03d}.parquet"
+                  for k in range(config["dataset"]["shards"])]
+
+
+wildcard_constraints:
+    shard=r"\d{3}",
+
+
+rule model_xml:
+    output:
+        "results/model.xml",
+    params:
+        robot=config["robot"],
+        sim=SIM_SETTLE,
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
+    benchmark:
+        bench("model_xml")
+    script:
+        "../scripts/model_xml.py"
+
+
+rule dataset_shard:
+    output:
+        "results/dataset/shard_{shard}.parquet",
+    params:
+        robot=config["robot"],
+        sweeps=config["sweeps"],
+        sim=SIM_SETTLE,
+        shards=config["dataset"]["shards"],
+    threads: 1
+    resources:
+        mem_mb=1500,
+        runtime=30,
+    benchmark:
+        bench("dataset_shard_{shard}")
+    log:
+        "results/logs/dataset_shard_{shard}.log",
+    script:
+        "../scripts/dataset_shard.py"
+
+
+rule dataset_merge:
+    input:
+        shards=DATASET_SHARDS,
+    output:
+        "results/dataset.parquet",
+    params:
+        dataset=config["dataset"],
+        seed=config["seed"],
+        angle_limit_deg=config["angle_limit_deg"],
+    threads: 1
+    resources:
+        mem_mb=3000,
+        runtime=5,
+    benchmark:
+        bench("dataset_merge")
+    script:
+        "../scripts/dataset_merge.py"
+
+
+rule dataset_summary:
+    input:
+        dataset="results/dataset.parquet",
+    output:
+        csv="reports/dataset_summary.csv",
+        md="reports/dataset_summary.md",
+    params:
+        robot=config["robot"],
+        dataset=config["dataset"],
+        angle_limit_deg=config["angle_limit_deg"],
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=5,
+    benchmark:
+        bench("dataset_summary")
+    script:
+        "../scripts/dataset_summary.py"
+
+
+rule fig02_simulation_model:
+    input:
+        model="results/model.xml",
+    output:
+        "figures/fig02_simulation_model.png",
+    params:
+        robot=config["robot"],
+        sim=SIM_SETTLE,
+        figure=config["sim"]["settling_figure"],
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    benchmark:
+        bench("fig02_simulation_model")
+    script:
+        "../scripts/fig02_simulation_model.py"
+
+
+rule fig06_settling:
+    output:
+        "figures/fig06_settling.png",
+    params:
+        robot=config["robot"],
+        sim=SIM_SETTLE,
+        figure=config["sim"]["settling_figure"],
+        seed=config["seed"],
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    benchmark:
+        bench("fig06_settling")
+    script:
+        "../scripts/fig06_settling.py"
+
+
+# Timed alone on the 2-core machine (Snakemake caps threads at --cores) so that other jobs of
+# the run do not disturb the ratios; the timing itself uses one core.
+rule performance_settle:
+    output:
+        csv="reports/performance_settle.csv",
+        md="reports/performance_settle.md",
+    params:
+        robot=config["robot"],
+        sweeps=config["sweeps"],
+        sim=SIM_SETTLE,
+        benchmark=config["sim"]["benchmark"],
+        statics=config.get("statics", {}),
+    threads: 2
+    resources:
+        mem_mb=1500,
+        runtime=15,
+    benchmark:
+        bench("performance_settle")
+    script:
+        "../scripts/performance_settle.py"
+
+
+ALL_TARGETS += [
+    "results/model.xml",
+    "results/dataset.parquet",
+    "reports/dataset_summary.csv",
+    "figures/fig02_simulation_model.png",
+    "figures/fig06_settling.png",
+    "reports/performance_settle.csv",
+]

@@ -1,0 +1,87 @@
+"""Fig. 6: the EE released from several poses comes to rest at the same lowest point.
+
+The physical model (real mass and inertia, the config's free-joint damping, no fictitious
+masses) is released at rest from random poses inside every cable length, at fixed lengths.
+"""
+
+import zlib
+
+import mujoco
+import numpy as np
+
+from cablefk import io, plots, sim
+from cablefk.robot import Robot
+
+STAGE = zlib.crc32(b"cablefk.fig06_settling")
+
+
+def release_poses(robot, lengths, rest, cfg, rng, tries=100_000):
+    """Random poses around the rest pose with every cable within its length (rejection)."""
+    poses = []
+    for _ in range(tries):
+        pose = np.r_[rest[:3] + rng.uniform(-1, 1, 3) * cfg["release_offset"],
+                     np.radians(rng.uniform(-1, 1, 3) * cfg["release_angle_deg"])]
+        if np.all(robot.ik(pose) <= lengths):
+            poses.append(pose)
+            if len(poses) == cfg["releases"]:
+                return np.array(poses)
+    raise ValueError("sim.settling_figure: too few feasible release poses; lower "
+                     "release_offset or release_angle_deg")
+
+
+def simulate(model, data, robot, pose, duration, every=5):
+    """Time (s), COM (m) and potential energy m g z (J) of a release at rest from ``pose``."""
+    mujoco.mj_resetData(model, data)  # time 0, at rest, no warm start
+    data.qpos[:3] = pose[:3]
+    mujoco.mju_mat2Quat(data.qpos[3:7], robot.rotation(pose[3:]).ravel())
+    mujoco.mj_forward(model, data)
+    count = int(round(duration / (model.opt.timestep * every)))
+    t, com = np.zeros(count + 1), np.zeros((count + 1, 3))
+    com[0] = data.xpos[1]
+    for k in range(1, count + 1):
+        mujoco.mj_step(model, data, nstep=every)
+        t[k], com[k] = data.time, data.xpos[1]
+    return t, com, robot.weight * com[:, 2]
+
+
+def main(sm) -> None:
+    robot = Robot.from_config(sm.params.robot)
+    params = sim.SimParams.from_config(sm.params.sim)
+    cfg = sm.params.figure
+    lengths = robot.ik(np.r_[cfg["position"], 0.0, 0.0, 0.0])
+    rest = sim.settle(robot, lengths, params=params)
+    rng = np.random.default_rng(np.random.SeedSequence([int(sm.params.seed), STAGE]))
+    poses = release_poses(robot, lengths, rest.pose, cfg, rng)
+    model = sim.build_model(robot, params)  # physical: speedup 1
+    model.tendon_range[:, 1] = lengths
+    data = mujoco.MjData(model)
+    fig, axes = plots.figure(2, 2, figsize=(8, 6), sharex=True)
+    finals = []
+    for k, pose in enumerate(poses):
+        t, com, pe = simulate(model, data, robot, pose, float(cfg["duration"]))
+        finals.append(np.linalg.norm(com[-1] - rest.pose[:3]))
+        for j, ax in enumerate(axes.flat[:3]):
+            ax.plot(t, 1e3 * com[:, j], lw=1, color=f"C{k}", label=f"release {k + 1}")
+        axes[1, 1].plot(t, 1e3 * (pe - robot.weight * rest.pose[2]), lw=1, color=f"C{k}")
+    for j, (ax, name) in enumerate(zip(axes.flat[:3], "xyz", strict=False)):
+        ax.axhline(1e3 * rest.pose[j], color="k", ls="--", lw=0.8, label="lowest point (eq. 5)")
+        ax.set_ylabel(f"{name} of the COM (mm)")
+    # symlog: the soft tendon limits let the rest pose sit a few micrometres below eq. 5's.
+    axes[1, 1].set_yscale("symlog", linthresh=1e-3)
+    axes[1, 1].set_ylim(bottom=-1e-2)
+    axes[1, 1].axhline(0.0, color="k", ls="--", lw=0.8)
+    axes[1, 1].set_ylabel("potential energy m g (z - z_min) (mJ)")
+    for ax in axes[1]:
+        ax.set_xlabel("time (s)")
+    axes[0, 0].legend(fontsize=6)
+    fig.suptitle(f"Fig. 6 (reproduced): {len(poses)} releases at fixed lengths "
+                 f"{np.round(lengths, 4).tolist()} m\nall come to rest within "
+                 f"{1e6 * max(finals):.2g} um of the lowest point (physical model, damping "
+                 f"{params.linear_damping:g} N s/m, {params.angular_damping:g} N m s/rad)",
+                 fontsize=8)
+    fig.tight_layout()
+    io.save_figure(fig, sm.output[0])
+    plots.close(fig)
+
+
+main(snakemake)  # noqa: F821

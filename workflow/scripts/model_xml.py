@@ -1,0 +1,8 @@
+"""Rule model_xml: the MJCF model of the robot (results/model.xml), to open in the viewer."""
+
+from cablefk import io, sim
+from cablefk.robot import Robot
+
+sm = snakemake  # noqa: F821
+robot = Robot.from_config(sm.params.robot)
+io.write_text(sim.model_xml(robot, sim.SimParams.from_config(sm.params.sim)), sm.output[0])
