@@ -81,7 +81,7 @@ statics:                # equilibrium solvers (cablefk.statics): eq. 5 multi-sta
   taut_tol_m: 1.0e-6            # a cable within this of its length counts as taut, m
   minima_tol_m: 1.0e-4          # two minima whose COMs and attachment points all lie within this are one, m
   minima_height_tol_m: 1.0e-7   # a second minimum within this height of the lowest ties with it, m
-  socp_batch_size: 64           # samples stacked into one cvxpy problem when validating, count
+  socp_batch_size: 256          # samples stacked into one cvxpy problem when validating, count
   clarabel:             # Clarabel settings for every SOCP (interior point; horizontal accuracy ~ sqrt(gap))
     tol_gap_abs: 1.0e-12  # absolute duality gap, m (objective is a height)
     tol_gap_rel: 1.0e-12  # relative duality gap, dimensionless
@@ -118,7 +118,7 @@ baselines:              # models the paper dismissed, on the same split (reports
 offmanifold:            # FK model on lengths off the zero-angle IK manifold (what a controller commands)
   test_samples: 2000    # perturbed test samples settled with MuJoCo, count
   length_noise_m: 0.002 # std of the Gaussian perturbation of each cable length, m
-  train_augment: false  # true: add perturbed, settled training samples to every model's training set
+  train_augment: false  # true: add perturbed, settled training samples to the improved model's training set (true/false)
   train_samples: 10000  # perturbed training samples settled when train_augment is true, count
 
 validation:             # convex check of every dataset sample (rule validation_equilibrium)
@@ -149,8 +149,8 @@ control:                # PD helix tracking, the loop of Fig. 12 (cablefk.contro
   helix:                # desired path, eq. H: x = c t sin t + x0, y = c t cos t + y0, z = c t + z0
     coefficient: 0.05   # c, m/rad (the paper's 0.05)
     t_start: 0.0        # first helix parameter, rad (the apex of the cone)
-    t_end: 2.5          # last helix parameter, rad: radius c t = 0.125 m stays inside the anchors' 0.13 m half-width (PAPER.md sec. 8 item 1)
-    offset: [0.0, 0.0, 0.09]  # [x0, y0, z0] added to eq. H, m: z0 = 0.09 keeps every closed-loop angle < 40 deg (45 deg filter) and the top (z = 0.215) inside the sweeps (settled top layer ~0.219 there)
+    t_end: 2.4          # last helix parameter, rad: radius c t = 0.12 m, 1 cm inside the anchors' 0.13 m half-width (PAPER.md sec. 8 item 1); the end stays 1 cm below the sweeps' top layer
+    offset: [0.0, 0.0, 0.09]  # [x0, y0, z0] added to eq. H, m: z0 = 0.09 keeps every closed-loop angle < 41 deg (45 deg filter); the path's top z = 0.21 lies inside the sweeps (settled top layer ~0.219 there)
     duration: 20.0      # time from t_start to t_end, s (peak speed ~ 2 cm/s: quasi-static for the 1 Hz swing)
     time_law: quintic   # linear | quintic: rest to rest, zero velocity and acceleration at both ends
   rate: 125             # control rate, Hz (a whole number of sim.timestep per period: 8 ms = 2 x 4 ms)

@@ -8,6 +8,8 @@ SIM_SETTLE = {k: v for k, v in config.get("sim", {}).items()
               if k not in ("settling_figure", "benchmark")}
 DATASET_SHARDS = [f"results/dataset/shard_{k:03d}.parquet"
                   for k in range(config["dataset"]["shards"])]
+EXTRA_BENCHMARKS += [f"results/benchmarks/dataset_shard_{k:03d}.tsv"
+                     for k in range(config["dataset"]["shards"])]
 
 
 wildcard_constraints:

@@ -1,0 +1,762 @@
+"""PD position control of the cable robot along a desired path (the loop of Fig. 12).
+
+Wiring (PAPER.md section 4; section 8 item 11 leaves it open, this is the decision):
+
+    e      = p_d - c_hat                               position error, m
+    v_cmd  = v_ff + kp e + kd de/dt                    Cartesian velocity command, m/s
+    dL/dt  = J_pm(c_hat) v_cmd                         cable-length rates, m/s
+    L_cmd += dt dL/dt                                  integrated and sent to the winches
+
+``c_hat`` is the feedback position (the FK model's estimate from the measured lengths, or
+the true position for the controller's own limit), ``J_pm`` the point-mass Jacobian of the
+paper's eq. J (``b_i = 0``, rows ``(c - a_i)^T / ||c - a_i||``), ``kp`` in 1/s, ``kd``
+dimensionless, ``de/dt`` a backward difference over one control period and ``v_ff`` the
+optional feedforward of the desired velocity (the secant to the next desired point).
+
+The plant is anything with the small :class:`Plant` interface; :class:`MujocoPlant` is the
+full 6-DOF rigid body of :mod:`cablefk.sim` with slack-able cables, stepped in time (its
+dynamics, not its settled equilibria). :func:`track` runs one experiment and returns a
+:class:`TrackingResult` whose log holds desired, estimated and true pose, lengths and
+tensions per tick. Bad input (a path point the robot cannot hold, commanded lengths below
+what the geometry allows, a plant that blows up) stops the run: :func:`track` returns a
+flagged, truncated log naming the time and the point, or raises with ``strict=True``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import time as _time
+from collections.abc import Callable, Mapping
+from typing import Any, Protocol
+
+import numpy as np
+import pandas as pd
+from numpy.typing import ArrayLike, NDArray
+
+from cablefk.helix import check_path
+from cablefk.robot import Robot, angles_from_rotation, rotation
+
+FloatArray = NDArray[np.float64]
+
+#: Feedback modes of :func:`track`.
+FEEDBACK_MODES = ("estimate", "true", "open_loop")
+
+POSE_NAMES = ("x", "y", "z", "alpha", "beta", "gamma")
+
+
+class TrackingStopped(RuntimeError):
+    """A tracking run stopped on bad input or a failing plant (raised with ``strict=True``).
+
+    Attributes:
+        time: time at which it stopped, s.
+        point: ``(3,)`` desired position at that time, m.
+        reason: what happened.
+    """
+
+    def __init__(self, time: float, point: ArrayLike, reason: str) -> None:
+        self.time = float(time)
+        self.point = np.asarray(point, dtype=float)
+        self.reason = reason
+        super().__init__(f"tracking stopped at time {self.time:.3f} s, desired point "
+                         f"{np.round(self.point, 5).tolist()} m: {reason}")
+
+
+@dataclasses.dataclass(frozen=True)
+class ControlParams:
+    """Settings of the PD loop (the ``control`` config section, without the path).
+
+    Attributes:
+        rate: control rate, Hz (one tick every ``1 / rate`` s).
+        kp: proportional gain, 1/s (velocity command per metre of error).
+        kd: derivative gain, dimensionless (velocity command per m/s of error rate).
+        feedforward: add the desired velocity to the PD output.
+        max_speed: bound on ``|v_cmd|``, m/s (0: unbounded).
+        max_length_rate: bound on each ``|dL_i/dt|``, m/s (0: unbounded).
+        min_length: shortest cable length the winches can command, m.
+        abort_error: stop when ``|p_d - c_hat|`` exceeds this, m (0: never).
+        hold: time the loop keeps running at the path's end point, s.
+        settle_time: time the plant rests at the start lengths before the run, s.
+    """
+
+    rate: float = 100.0
+    kp: float = 3.4
+    kd: float = 0.1
+    feedforward: bool = True
+    max_speed: float = 0.0
+    max_length_rate: float = 0.0
+    min_length: float = 0.0
+    abort_error: float = 0.0
+    hold: float = 0.0
+    settle_time: float = 0.0
+
+    def __post_init__(self) -> None:
+        fields = {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
+        for name, value in fields.items():
+            if name == "feedforward":
+                continue
+            if not np.isfinite(float(value)) or float(value) < 0:
+                raise ValueError(f"control.{name}: must be a finite number >= 0, got {value}")
+            object.__setattr__(self, name, float(value))
+        if self.rate <= 0:
+            raise ValueError(f"control.rate: must be positive (Hz), got {self.rate}")
+        object.__setattr__(self, "feedforward", bool(self.feedforward))
+
+    @property
+    def dt(self) -> float:
+        """Control period, s."""
+        return 1.0 / self.rate
+
+    @classmethod
+    def from_config(cls, cfg: Mapping[str, Any]) -> ControlParams:
+        """Build from the ``control`` config section (the ``helix`` sub-section is ignored)."""
+        names = {f.name for f in dataclasses.fields(cls)}
+        return cls(**{k: v for k, v in cfg.items() if k in names})
+
+    def replace(self, **changes: Any) -> ControlParams:
+        """A copy with some settings changed."""
+        return dataclasses.replace(self, **changes)
+
+
+class PDController:
+    """The PD + point-mass Jacobian + integrator part of Fig. 12 (no estimator, no plant).
+
+    Call :meth:`reset` with the starting lengths, then :meth:`step` once per tick. The tick
+    works on Python floats: for a handful of cables that is several times faster than numpy
+    on 3-vectors, and the controller must fit a real-time budget (<= 50 us per tick).
+    """
+
+    def __init__(self, robot: Robot, params: ControlParams) -> None:
+        self.robot = robot
+        self.params = params
+        self._anchors = [tuple(a) for a in robot.anchors.tolist()]
+        self._lengths: list[float] = [math.nan] * robot.n_cables
+        self._e_prev: tuple[float, float, float] | None = None
+        self._kd_rate = params.kd * params.rate
+
+    @property
+    def lengths(self) -> FloatArray:
+        """Current commanded lengths ``(n,)``, m."""
+        return np.array(self._lengths)
+
+    def reset(self, lengths: ArrayLike) -> None:
+        """Start from commanded ``lengths`` ``(n,)`` m, with no error history."""
+        arr = np.asarray(self.robot.check_lengths(lengths), dtype=float)
+        if arr.shape != (self.robot.n_cables,):
+            raise ValueError(f"lengths: expected shape ({self.robot.n_cables},), "
+                             f"got {arr.shape}")
+        self._lengths = arr.tolist()
+        self._e_prev = None
+
+    def velocity(self, desired: ArrayLike, desired_velocity: ArrayLike,
+                 position: ArrayLike) -> FloatArray:
+        """Cartesian velocity command ``(3,)`` m/s; updates the error history."""
+        return np.array(self._velocity(_floats3(desired), _floats3(desired_velocity),
+                                       _floats3(position)))
+
+    def _velocity(self, desired, ff, position) -> tuple[float, float, float]:
+        p = self.params
+        kp = p.kp
+        ex, ey, ez = (desired[0] - position[0], desired[1] - position[1],
+                      desired[2] - position[2])
+        vx, vy, vz = kp * ex, kp * ey, kp * ez
+        prev = self._e_prev
+        # The derivative starts at zero: the first tick has no previous error to difference.
+        if prev is not None:
+            kd = self._kd_rate
+            vx += kd * (ex - prev[0])
+            vy += kd * (ey - prev[1])
+            vz += kd * (ez - prev[2])
+        self._e_prev = (ex, ey, ez)
+        if p.feedforward:
+            vx, vy, vz = vx + ff[0], vy + ff[1], vz + ff[2]
+        bound = p.max_speed
+        if bound > 0:
+            norm = math.sqrt(vx * vx + vy * vy + vz * vz)
+            if norm > bound:
+                scale = bound / norm
+                vx, vy, vz = vx * scale, vy * scale, vz * scale
+        return vx, vy, vz
+
+    def length_rates(self, position: ArrayLike, v: ArrayLike) -> FloatArray:
+        """``dL/dt = J_pm(position) v`` ``(n,)`` m/s, each clipped to ``max_length_rate``."""
+        return np.array(self._rates(_floats3(position), _floats3(v)))
+
+    def _rates(self, position, v) -> list[float]:
+        px, py, pz = position
+        vx, vy, vz = v
+        bound = self.params.max_length_rate
+        out = []
+        for ax, ay, az in self._anchors:
+            qx, qy, qz = px - ax, py - ay, pz - az
+            dist = math.sqrt(qx * qx + qy * qy + qz * qz)
+            if dist == 0.0:
+                raise ValueError(f"position: {list(position)} coincides with an anchor")
+            rate = (qx * vx + qy * vy + qz * vz) / dist  # row e_i of eq. J times v
+            if bound > 0:
+                rate = min(max(rate, -bound), bound)
+            out.append(rate)
+        return out
+
+    def step(self, desired: ArrayLike, desired_velocity: ArrayLike,
+             position: ArrayLike) -> FloatArray:
+        """One tick: PD on the position error, Jacobian, Euler integration.
+
+        Args:
+            desired: ``(3,)`` desired position at this tick, m.
+            desired_velocity: ``(3,)`` feedforward velocity, m/s (ignored if disabled).
+            position: ``(3,)`` feedback position, m.
+
+        Returns:
+            ``(n,)`` the new commanded lengths, m (also kept in :attr:`lengths`).
+        """
+        pos = _floats3(position)
+        v = self._velocity(_floats3(desired), _floats3(desired_velocity), pos)
+        dt = self.params.dt
+        self._lengths = [L + dt * r for L, r in zip(self._lengths, self._rates(pos, v),
+                                                    strict=True)]
+        return np.array(self._lengths)
+
+
+def _floats3(x: Any) -> list[float]:
+    """Three Python floats from a length-3 array or sequence."""
+    values = x.tolist() if isinstance(x, np.ndarray) else [float(v) for v in x]
+    if len(values) != 3:
+        raise ValueError(f"expected 3 values, got {len(values)}")
+    return values
+
+
+class LengthCheck:
+    """Detects commanded lengths that no pose of the robot can take.
+
+    Two cables ``i, j`` whose anchors are farther apart than ``L_i + L_j + |b_i - b_j|``
+    cannot both reach the EE; a cable shorter than ``min_length`` cannot be commanded; and,
+    if ``box`` is given, lengths outside it leave the region the FK model was trained on.
+    """
+
+    def __init__(self, robot: Robot, min_length: float = 0.0,
+                 box: ArrayLike | None = None) -> None:
+        n = robot.n_cables
+        i, j = np.triu_indices(n, k=1)
+        gap = np.linalg.norm(robot.anchors[i] - robot.anchors[j], axis=1)
+        span = np.linalg.norm(robot.attachments[i] - robot.attachments[j], axis=1)
+        # Plain floats: the check runs every tick.
+        self._pairs = list(zip(i.tolist(), j.tolist(), (gap - span).tolist(), strict=True))
+        self.min_length = float(min_length)
+        self.box = None if box is None else np.asarray(box, dtype=float)
+        if self.box is not None and self.box.shape != (2, n):
+            raise ValueError(f"box: expected shape (2, {n}) [lower, upper] lengths, "
+                             f"got {self.box.shape}")
+        self._box = None if self.box is None else self.box.tolist()
+
+    def violation(self, lengths: ArrayLike) -> str | None:
+        """``None`` if ``lengths`` ``(n,)`` are feasible, otherwise what is wrong."""
+        L = np.asarray(lengths, dtype=float).tolist()
+        if not all(math.isfinite(v) for v in L):
+            return f"commanded lengths are not finite: {L}"
+        for k, v in enumerate(L):
+            if v <= 0.0 or v < self.min_length:
+                return (f"cable {k + 1} commanded to {v:.5f} m, below the minimum length "
+                        f"{self.min_length:.5f} m")
+        for i, j, need in self._pairs:
+            if L[i] + L[j] < need:
+                return (f"cables {i + 1} and {j + 1} commanded to {L[i]:.5f} and {L[j]:.5f} m "
+                        f"cannot both reach the end-effector: their anchors need {need:.5f} m "
+                        "together")
+        if self._box is not None:
+            lo, hi = self._box
+            for k, v in enumerate(L):
+                if v < lo[k] or v > hi[k]:
+                    return (f"cable {k + 1} commanded to {v:.5f} m, outside the range "
+                            f"{lo[k]:.5f} .. {hi[k]:.5f} m the FK model was trained on")
+        return None
+
+
+class Plant(Protocol):
+    """What the loop needs from a robot (simulated or emulated).
+
+    A plant may also offer ``pose_parts() -> (position (3,), rotation (3, 3))``; the loop then
+    logs rotation matrices and reads all the angles off them at the end, which is cheaper
+    than converting every tick.
+    """
+
+    def reset(self, lengths: FloatArray, settle_time: float = 0.0) -> None:
+        """Put the robot at rest at the equilibrium of ``lengths`` ``(n,)`` m."""
+
+    def apply(self, lengths: FloatArray) -> None:
+        """Command cable lengths ``(n,)`` m (held until the next call)."""
+
+    def advance(self, duration: float) -> None:
+        """Step the dynamics forward by ``duration`` s."""
+
+    def measured_lengths(self) -> FloatArray:
+        """Cable lengths ``(n,)`` m as the encoders report them."""
+
+    def pose(self) -> FloatArray:
+        """True pose ``(6,)`` of the EE (m, rad)."""
+
+    def tension(self) -> FloatArray:
+        """Cable tensions ``(n,)`` N."""
+
+    def failure(self) -> str | None:
+        """``None`` while the simulation is sound, otherwise what went wrong."""
+
+
+def plant_limits(cfg: Mapping[str, Any]) -> dict[str, float]:
+    """The failure limits of :class:`MujocoPlant` from the ``control`` config section."""
+    return {"speed_limit": float(cfg["plant_speed_limit"]),
+            "tension_limit": float(cfg["tension_limit"]),
+            "overstretch_limit": float(cfg["overstretch_limit"]),
+            "fight_time": float(cfg["fight_time"])}
+
+
+def pose_to_qpos(pose: ArrayLike) -> FloatArray:
+    """Free-joint ``qpos`` ``(7,)`` (position, quaternion w x y z) of a pose ``(6,)``."""
+    import mujoco
+
+    p = np.asarray(pose, dtype=float)
+    quat = np.zeros(4)
+    mujoco.mju_mat2Quat(quat, rotation(p[3:]).reshape(-1))
+    return np.r_[p[:3], quat]
+
+
+class MujocoPlant:
+    """The MuJoCo rigid-body robot of :mod:`cablefk.sim`, stepped in time.
+
+    Cable ``i`` is the limited tendon ``i`` (range ``[0, L_i]``, the contract of
+    :func:`cablefk.sim.build_model`); commanding a length sets ``tendon_range[i, 1]``. The
+    encoders read the commanded lengths. Tensions are the tendon-limit constraint forces.
+
+    Args:
+        robot: the robot the model was built from (used for the starting equilibrium).
+        model: a compiled ``mujoco.MjModel``; built from ``sim_params`` if omitted.
+        sim_params: :class:`cablefk.sim.SimParams` for the model and the start settling.
+        damping: optional ``(linear N s/m, angular N m s/rad)`` viscous damping of the EE's
+            free joint, replacing the model's (air and joint losses; ``None`` keeps it).
+        speed_limit: EE speed above which the simulation counts as blown up, m/s.
+        tension_limit: cable tension above which the cables are fighting each other (the
+            commanded lengths admit no pose), N.
+        overstretch_limit: a limited tendon stretched beyond its commanded length by more
+            than this means the lengths admit no pose (the soft limit gives way), m.
+        fight_time: the stretch or tension must stay above its limit this long before the
+            plant counts as failed, s (a cable snapping taut overshoots for a moment).
+    """
+
+    def __init__(self, robot: Robot, model: Any = None, sim_params: Any = None,
+                 damping: tuple[float, float] | None = None, speed_limit: float = 5.0,
+                 tension_limit: float = 1000.0, overstretch_limit: float = 1e-3,
+                 fight_time: float = 0.1) -> None:
+        import mujoco
+
+        from cablefk import sim
+
+        self.robot = robot
+        self.sim_params = sim_params if sim_params is not None else sim.SimParams()
+        self.model = model if model is not None else sim.build_model(robot, self.sim_params)
+        self.data = mujoco.MjData(self.model)
+        self._mj = mujoco
+        self._ee = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, "ee")
+        if self._ee < 0:
+            raise ValueError("model: no body named 'ee'")
+        jnt = self.model.body_jntadr[self._ee]
+        self._qadr = int(self.model.jnt_qposadr[jnt])
+        self._vadr = int(self.model.jnt_dofadr[jnt])
+        if damping is not None:
+            lin, ang = (float(v) for v in damping)
+            if min(lin, ang) < 0 or not np.isfinite([lin, ang]).all():
+                raise ValueError(f"damping: expected two finite values >= 0, got {damping!r}")
+            self.model.dof_damping[self._vadr:self._vadr + 3] = lin
+            self.model.dof_damping[self._vadr + 3:self._vadr + 6] = ang
+        for name, value in (("speed_limit", speed_limit), ("tension_limit", tension_limit),
+                            ("overstretch_limit", overstretch_limit)):
+            if not (math.isfinite(value) and value > 0):
+                raise ValueError(f"{name}: must be a positive number, got {value}")
+        self.speed_limit = float(speed_limit)
+        self.tension_limit = float(tension_limit)
+        self.overstretch_limit = float(overstretch_limit)
+        if not (math.isfinite(fight_time) and fight_time >= 0):
+            raise ValueError(f"fight_time: must be >= 0 (s), got {fight_time}")
+        self.fight_time = float(fight_time)
+        self._fight_start: float | None = None
+        self._tension_at, self._tension = math.nan, np.zeros(robot.n_cables)
+        self._bad_qacc = int(mujoco.mjtWarning.mjWARN_BADQACC)
+        self.n = robot.n_cables
+        self._commanded = np.full(self.n, np.nan)
+        self._limit_type = int(mujoco.mjtConstraint.mjCNSTR_LIMIT_TENDON)
+
+    @property
+    def timestep(self) -> float:
+        """Physics time step, s."""
+        return float(self.model.opt.timestep)
+
+    def start_pose(self, lengths: FloatArray) -> FloatArray:
+        """Equilibrium pose ``(6,)`` of the nominal robot at ``lengths`` (sim's settler)."""
+        from cablefk import sim
+
+        result = sim.Settler(self.robot, self.sim_params).settle(lengths)
+        if not np.all(np.isfinite(result.pose)):
+            raise ValueError(f"lengths: no equilibrium at the start lengths {lengths.tolist()}")
+        return np.asarray(result.pose, dtype=float)
+
+    def set_cable_lengths(self, lengths: FloatArray) -> None:
+        """Set the physical cable lengths in the model (tendon limits)."""
+        self._tension_at = math.nan
+        self.model.tendon_range[:self.n, 1] = lengths
+
+    def set_pose(self, pose: FloatArray) -> None:
+        """Place the EE at ``pose`` ``(6,)`` at rest."""
+        self._tension_at = math.nan
+        self.data.qvel[:] = 0.0
+        self.data.qacc_warmstart[:] = 0.0
+        self.data.qpos[self._qadr:self._qadr + 7] = pose_to_qpos(pose)
+        self._mj.mj_forward(self.model, self.data)
+
+    def reset(self, lengths: ArrayLike, settle_time: float = 0.0) -> None:
+        """Rest at the equilibrium of ``lengths``, then run ``settle_time`` s of dynamics."""
+        lengths = self.robot.check_lengths(lengths).astype(float)
+        self._mj.mj_resetData(self.model, self.data)
+        self._fight_start = None
+        self.apply(lengths)
+        self.set_pose(self.start_pose(lengths))
+        self.advance(settle_time)
+        self.data.time = 0.0
+
+    def apply(self, lengths: FloatArray) -> None:
+        """Command lengths ``(n,)`` m."""
+        self._commanded = np.array(lengths, dtype=float)
+        self.set_cable_lengths(self._commanded)
+
+    def _steps(self, duration: float) -> int:
+        steps = int(round(duration / self.timestep))
+        if abs(steps * self.timestep - duration) > 1e-9 * max(1.0, duration):
+            raise ValueError(f"duration: {duration} s is not a multiple of the time step "
+                             f"{self.timestep} s (choose control.rate accordingly)")
+        return steps
+
+    def advance(self, duration: float) -> None:
+        """Step the dynamics by ``duration`` s (a whole number of time steps)."""
+        steps = self._steps(duration)
+        if steps:
+            self._mj.mj_step(self.model, self.data, nstep=steps)
+            # mj_step leaves the derived quantities (body poses, constraint forces) at the
+            # state before its last integration; recompute them at the new state.
+            self._mj.mj_forward(self.model, self.data)
+
+    def measured_lengths(self) -> FloatArray:
+        """The commanded lengths (ideal encoders), m."""
+        return self._commanded.copy()
+
+    def pose_parts(self) -> tuple[FloatArray, FloatArray]:
+        """True EE position ``(3,)`` m and rotation matrix ``(3, 3)`` (cheap, for logging)."""
+        return self.data.xpos[self._ee].copy(), self.data.xmat[self._ee].reshape(3, 3).copy()
+
+    def pose(self) -> FloatArray:
+        """True pose ``(6,)`` read off the EE body (position m, angles rad)."""
+        xpos, rot = self.pose_parts()
+        return np.concatenate([xpos, angles_from_rotation(rot)])
+
+    def tension(self) -> FloatArray:
+        """Cable tensions ``(n,)`` N at the current state (cached until the state moves)."""
+        d = self.data
+        if self._tension_at != d.time:
+            self._tension = self._tensions()
+            self._tension_at = d.time
+        return self._tension.copy()
+
+    def _tensions(self) -> FloatArray:
+        """Tendon-limit constraint forces ``(n,)`` N (0 for a slack cable)."""
+        d = self.data
+        nefc = d.nefc
+        rows = d.efc_type[:nefc] == self._limit_type
+        return np.bincount(d.efc_id[:nefc][rows], weights=d.efc_force[:nefc][rows],
+                           minlength=self.n)[:self.n]
+
+    def overstretch(self) -> float:
+        """Largest stretch of a cable beyond its commanded length, m (limited tendons)."""
+        return float((self.data.ten_length[:self.n] - self.model.tendon_range[:self.n, 1]).max())
+
+    def failure(self) -> str | None:
+        """What went wrong, or ``None``: a non-finite state, an EE faster than the speed
+        limit, MuJoCo's instability warning, or cables fighting each other (stretched past
+        their lengths, or tensions above the limit: the commanded lengths admit no pose)."""
+        d = self.data
+        v = d.qvel[self._vadr:self._vadr + 3]
+        speed = math.sqrt(float(v @ v))
+        if not (math.isfinite(float(d.qpos.sum())) and math.isfinite(speed)):
+            return "the simulation state is not finite"
+        if speed > self.speed_limit:
+            return (f"the end-effector moves at {speed:.3g} m/s, above the plausible "
+                    f"{self.speed_limit:.3g} m/s: the simulation blew up")
+        if d.warning[self._bad_qacc].number > 0:
+            return "MuJoCo reported an unstable acceleration (mjWARN_BADQACC)"
+        stretch = self.overstretch()
+        tension = float(self.tension().max(initial=0.0))
+        if stretch <= self.overstretch_limit and tension <= self.tension_limit:
+            self._fight_start = None
+            return None
+        if self._fight_start is None:
+            self._fight_start = float(d.time)
+        if d.time - self._fight_start < self.fight_time - 1e-12:
+            return None
+        return (f"for {d.time - self._fight_start:.3f} s the cables fought each other (a cable "
+                f"stretched {stretch * 1e3:.2f} mm beyond its commanded length, tensions up to "
+                f"{tension:.3g} N; limits {self.overstretch_limit * 1e3:.2f} mm, "
+                f"{self.tension_limit:.3g} N): the commanded lengths admit no pose, they are "
+                "below what the geometry allows")
+
+
+@dataclasses.dataclass
+class TrackingResult:
+    """The log of one run and how it ended.
+
+    Attributes:
+        frame: one row per tick: ``time`` (s); desired ``x_d, y_d, z_d`` (m); estimated pose
+            ``x_hat .. gamma_hat`` (m, rad; NaN without an estimator); true pose
+            ``x .. gamma``; commanded lengths ``l1..ln`` (m) the plant holds at this tick
+            (the next command is computed from this row); measured lengths ``lm1..lmn``;
+            tensions ``tension1..n`` (N).
+        completed: the run reached its end.
+        reason: why it stopped early ("" when completed).
+        stop_time: time of the stop, s (NaN when completed).
+        stop_point: ``(3,)`` desired point at the stop, m (NaN when completed).
+        seconds: wall-clock time of the loop, s.
+    """
+
+    frame: pd.DataFrame
+    completed: bool = True
+    reason: str = ""
+    stop_time: float = float("nan")
+    stop_point: FloatArray = dataclasses.field(default_factory=lambda: np.full(3, np.nan))
+    seconds: float = 0.0
+
+    @property
+    def errors(self) -> FloatArray:
+        """Distance ``(m,)`` m between the true and the desired position at each tick."""
+        f = self.frame
+        d = f[["x", "y", "z"]].to_numpy() - f[["x_d", "y_d", "z_d"]].to_numpy()
+        return np.linalg.norm(d, axis=1)
+
+    def summary(self, extent: float) -> dict[str, float]:
+        """Max, RMS and final error (mm) and the max as % of ``extent`` (m)."""
+        err = self.errors
+        if err.size == 0:
+            return {"max_error_mm": np.nan, "rms_error_mm": np.nan, "final_error_mm": np.nan,
+                    "max_error_pct": np.nan}
+        return {"max_error_mm": 1e3 * float(err.max()),
+                "rms_error_mm": 1e3 * float(np.sqrt(np.mean(err**2))),
+                "final_error_mm": 1e3 * float(err[-1]),
+                "max_error_pct": 100.0 * float(err.max()) / extent}
+
+    def status(self) -> dict[str, Any]:
+        """How the run ended, as plain values (stored with the log; no wall-clock time, so
+        two runs of one config write the same bytes)."""
+        return {"completed": self.completed, "reason": self.reason,
+                "stop_time": self.stop_time, "stop_point": np.asarray(self.stop_point).tolist()}
+
+
+    def to_parquet(self, path: Any) -> None:
+        """Write the log (status in the Parquet metadata), atomically."""
+        from cablefk.io import atomic_path
+
+        frame = self.frame.copy()
+        frame.attrs = {"tracking": self.status()}
+        with atomic_path(path) as tmp:
+            frame.to_parquet(tmp, index=False)
+
+    @classmethod
+    def from_parquet(cls, path: Any) -> TrackingResult:
+        """Read a log written by :meth:`to_parquet`."""
+        frame = pd.read_parquet(path)
+        status = frame.attrs.get("tracking")
+        if status is None:
+            raise ValueError(f"path: {path} is not a tracking log (no 'tracking' metadata)")
+        return cls(frame=frame, completed=bool(status["completed"]), reason=status["reason"],
+                   stop_time=float(status["stop_time"]),
+                   stop_point=np.asarray(status["stop_point"], dtype=float))
+
+    @property
+    def estimate_errors(self) -> FloatArray:
+        """Distance ``(m,)`` m between the estimated and the true position at each tick."""
+        f = self.frame
+        d = f[["x_hat", "y_hat", "z_hat"]].to_numpy() - f[["x", "y", "z"]].to_numpy()
+        return np.linalg.norm(d, axis=1)
+
+
+class _Log:
+    """Preallocated per-tick arrays, turned into a DataFrame at the end."""
+
+    def __init__(self, m: int, n: int) -> None:
+        self.k = 0
+        self.time = np.full(m, np.nan)
+        self.desired = np.full((m, 3), np.nan)
+        self.estimate = np.full((m, 6), np.nan)
+        self.true = np.full((m, 6), np.nan)
+        self.rotation: FloatArray | None = None  # (m, 3, 3) when the plant gives matrices
+        self.commanded = np.full((m, n), np.nan)
+        self.measured = np.full((m, n), np.nan)
+        self.tension = np.full((m, n), np.nan)
+
+    def frame(self) -> pd.DataFrame:
+        k, n = self.k, self.commanded.shape[1]
+        if self.rotation is not None and k:
+            # Angles read off the logged rotation matrices, all at once.
+            self.true[:k, 3:] = angles_from_rotation(self.rotation[:k])
+        cols: dict[str, FloatArray] = {"time": self.time[:k]}
+        for j, name in enumerate("xyz"):
+            cols[f"{name}_d"] = self.desired[:k, j]
+        for j, name in enumerate(POSE_NAMES):
+            cols[f"{name}_hat"] = self.estimate[:k, j]
+        for j, name in enumerate(POSE_NAMES):
+            cols[name] = self.true[:k, j]
+        for prefix, arr in (("l", self.commanded), ("lm", self.measured),
+                            ("tension", self.tension)):
+            for i in range(n):
+                cols[f"{prefix}{i + 1}"] = arr[:k, i]
+        return pd.DataFrame(cols)
+
+
+def training_region(lengths: ArrayLike, positions: ArrayLike,
+                    margin: float = 0.0) -> tuple[FloatArray, FloatArray]:
+    """Boxes of the FK model's training data: lengths ``(2, n)`` (widened by ``margin`` m)
+    and positions ``(2, 3)``, each ``[lower, upper]``, from ``(m, n)`` lengths and ``(m, 3+)``
+    poses."""
+    L = np.asarray(lengths, dtype=float)
+    P = np.asarray(positions, dtype=float)[:, :3]
+    if L.ndim != 2 or L.shape[0] == 0 or P.shape[0] != L.shape[0]:
+        raise ValueError(f"lengths, positions: expected (m, n) and (m, 3) with m > 0, got "
+                         f"{L.shape} and {P.shape}")
+    if not np.isfinite(margin) or margin < 0:
+        raise ValueError(f"margin: must be >= 0 (m), got {margin}")
+    return (np.vstack([L.min(axis=0) - margin, L.max(axis=0) + margin]),
+            np.vstack([P.min(axis=0), P.max(axis=0)]))
+
+
+def scaled_end_effector(robot: Robot, diameter: float, reference_diameter: float) -> Robot:
+    """The robot with an EE of ``diameter`` m: attachments ``b_i * diameter / reference``.
+
+    The robot's own EE has ``reference_diameter``; mass and inertia stay as they are, so only
+    the lever arms of the cables change (the Fig. 3 study). ``diameter = 0`` is a point mass.
+    """
+    if not np.isfinite(diameter) or diameter < 0:
+        raise ValueError(f"diameter: must be >= 0 (m), got {diameter}")
+    if not np.isfinite(reference_diameter) or reference_diameter <= 0:
+        raise ValueError(f"reference_diameter: must be positive (m), got {reference_diameter}")
+    return robot.replace(attachments=robot.attachments * (diameter / reference_diameter))
+
+
+def zero_angle_lengths(robot: Robot, points: ArrayLike) -> FloatArray:
+    """IK lengths ``(..., n)`` m of positions ``(..., 3)`` at zero angles (eq. 1)."""
+    p = np.asarray(points, dtype=float)
+    return robot.ik(np.concatenate([p, np.zeros(p.shape[:-1] + (3,))], axis=-1))
+
+
+def track(robot: Robot, plant: Plant, path: Any, params: ControlParams,
+          feedback: str = "estimate",
+          estimator: Callable[[FloatArray], FloatArray] | None = None,
+          length_box: ArrayLike | None = None, position_box: ArrayLike | None = None,
+          strict: bool = False) -> TrackingResult:
+    """Run the loop of Fig. 12 along ``path`` on ``plant``; log every tick.
+
+    Args:
+        robot: the robot model the controller knows (IK, Jacobian, geometry checks).
+        plant: the simulated or emulated robot.
+        path: desired path with ``position(time)``, ``times(rate, hold)`` (e.g. a
+            :class:`cablefk.helix.Helix`).
+        params: the controller settings.
+        feedback: ``"estimate"`` (the estimator's position from the measured lengths),
+            ``"true"`` (the plant's true position: the controller's own limit) or
+            ``"open_loop"`` (the IK lengths of the desired point at zero angles, no feedback).
+        estimator: measured lengths ``(n,)`` -> pose ``(6,)``; required for ``"estimate"``,
+            otherwise only logged.
+        length_box: optional ``(2, n)`` range of lengths the estimator was trained on; a
+            command outside stops the run.
+        position_box: optional ``(2, 3)`` box (m) every desired point must lie in.
+        strict: raise :class:`TrackingStopped` instead of returning a flagged, truncated log.
+
+    Raises:
+        PathOutsideWorkspace: before the run, if a desired point cannot be held by the cables
+            or lies outside ``position_box`` (the message names the time and the point).
+    """
+    if feedback not in FEEDBACK_MODES:
+        raise ValueError(f"feedback: expected one of {FEEDBACK_MODES}, got {feedback!r}")
+    if feedback == "estimate" and estimator is None:
+        raise ValueError("estimator: required when feedback is 'estimate'")
+    times = path.times(params.rate, params.hold)
+    desired = np.asarray(path.position(times), dtype=float)
+    check_path(robot, times, desired, box=position_box)
+    # Feedforward as the secant to the next desired point: exact for the discrete loop.
+    ff = np.zeros_like(desired)
+    ff[:-1] = np.diff(desired, axis=0) * params.rate
+    check = LengthCheck(robot, params.min_length, length_box)
+    start = zero_angle_lengths(robot, desired[0])
+    log = _Log(times.size, robot.n_cables)
+    stop = check.violation(start)
+    if stop is None:
+        plant.reset(start, params.settle_time)
+        controller = PDController(robot, params)
+        controller.reset(start)
+        t0 = _time.perf_counter()
+        stop, k = _loop(robot, plant, controller, check, times, desired, ff, feedback,
+                        estimator, params, log)
+        seconds = _time.perf_counter() - t0
+    else:
+        k, seconds = 0, 0.0
+    result = TrackingResult(frame=log.frame(), seconds=seconds)
+    if stop is not None:
+        result.completed, result.reason = False, stop
+        result.stop_time, result.stop_point = float(times[k]), desired[k].copy()
+        if strict:
+            raise TrackingStopped(times[k], desired[k], stop)
+    result.frame.attrs = {"tracking": result.status()}
+    return result
+
+
+def _loop(robot: Robot, plant: Plant, controller: PDController, check: LengthCheck,
+          times: FloatArray, desired: FloatArray, ff: FloatArray, feedback: str,
+          estimator: Callable[[FloatArray], FloatArray] | None, params: ControlParams,
+          log: _Log) -> tuple[str | None, int]:
+    """The tick loop; returns (stop reason or None, index of the last logged tick)."""
+    nan6 = np.full(6, np.nan)
+    commanded = controller.lengths
+    last = times.size - 1
+    open_loop = zero_angle_lengths(robot, desired) if feedback == "open_loop" else None
+    des, vel = desired.tolist(), ff.tolist()
+    parts = getattr(plant, "pose_parts", None)
+    if parts is not None:
+        log.rotation = np.full((times.size, 3, 3), np.nan)
+    abort = params.abort_error
+    for k in range(times.size):
+        measured = plant.measured_lengths()
+        estimate = np.asarray(estimator(measured), dtype=float) if estimator else nan6
+        if parts is not None:
+            log.true[k, :3], log.rotation[k] = parts()
+        else:
+            log.true[k] = plant.pose()
+        log.time[k], log.desired[k], log.estimate[k] = times[k], desired[k], estimate
+        log.commanded[k], log.measured[k], log.tension[k] = commanded, measured, plant.tension()
+        log.k = k + 1
+        failure = plant.failure()
+        if failure:
+            return f"plant failure: {failure}", k
+        if feedback == "open_loop":
+            if k == last:
+                return None, k
+            commanded = open_loop[k + 1]
+        else:
+            position = (estimate[:3] if feedback == "estimate" else log.true[k, :3]).tolist()
+            if not all(math.isfinite(v) for v in position):
+                return f"feedback position is not finite ({feedback})", k
+            if abort > 0:
+                gap = math.dist(des[k], position)
+                if gap > abort:
+                    return (f"position error {gap * 1e3:.2f} mm exceeds control.abort_error "
+                            f"{abort * 1e3:.2f} mm"), k
+            if k == last:
+                return None, k
+            commanded = controller.step(des[k], vel[k], position)
+        problem = check.violation(commanded)
+        if problem:
+            return problem, k
+        plant.apply(commanded)
+        plant.advance(params.dt)
+    return None, last

@@ -1,0 +1,56 @@
+"""Rule tracking: reports/tracking.csv, max / RMS / final helix error per case, and the paper's."""
+
+import numpy as np
+import pandas as pd
+
+from cablefk.control import TrackingResult
+from cablefk.fk import dataset_arrays
+from cablefk.io import rule_log, write_table
+
+FEEDBACK = {
+    "closed_loop_fk": "FK model results/fk_model.json (the controller's)",
+    "closed_loop_fk_paper": "FK model results/fk_model_paper.json (the paper's inputs and neurons)",
+    "closed_loop_perfect": "true position (the controller's own limit)",
+    "open_loop": "none: IK lengths of the helix at zero angles",
+}
+
+
+def main(sm) -> None:
+    published = pd.read_csv(sm.input.published).set_index("id")["value"]
+    _, poses = dataset_arrays(pd.read_parquet(sm.input.dataset),
+                              angle_limit=np.deg2rad(sm.params.angle_limit_deg))
+    box = np.ptp(poses[:, :3], axis=0)
+    extent = float(np.linalg.norm(box))
+
+    rows = []
+    for case, path in zip(sm.params.cases, sm.input.logs, strict=True):
+        log = TrackingResult.from_parquet(path)
+        est = log.estimate_errors
+        rows.append({"case": case, **log.summary(extent),
+                     "fk_max_error_mm": 1e3 * float(np.nanmax(est)) if est.size else np.nan,
+                     "paper_max_error_mm": float(published["tracking_max_error"]),
+                     "paper_max_error_pct": float(published["tracking_max_error_pct"]),
+                     "completed": log.completed, "stop_reason": log.reason,
+                     "feedback": FEEDBACK[case]})
+    table = pd.DataFrame(rows)
+    helix = sm.params.control["helix"]
+    notes = f"""
+    Helix of eq. H, x = {helix['coefficient']} t sin t, y = {helix['coefficient']} t cos t,
+    z = {helix['coefficient']} t, plus the offset {helix['offset']} m, t from {helix['t_start']} to
+    {helix['t_end']} rad in {helix['duration']} s ({helix['time_law']} time law), then
+    {sm.params.control['hold']} s at the end point; PD kp = {sm.params.control['kp']} 1/s,
+    kd = {sm.params.control['kd']}, {sm.params.control['rate']} Hz, feedforward
+    {sm.params.control['feedforward']}. Plant: the MuJoCo rigid body of cablefk.sim stepped in time.
+    Errors are the distance between the true and the desired position over every tick
+    (`final` at the last tick). `fk_max_error_mm`: the largest distance between the FK model's
+    estimate and the true position in the run. `max_error_pct` is relative to the workspace
+    extent {extent * 1e3:.1f} mm: the diagonal of the box of every kept dataset position
+    ({', '.join(f'{v * 1e3:.0f}' for v in box)} mm along x, y, z), the workspace the FK model was
+    trained on. The paper's numbers (about 20 mm, 0.4 %) are for a MATLAB simulation of its own.
+    """
+    write_table(table, sm.output.csv, title="Helix tracking error", notes=" ".join(notes.split()),
+                md_path=sm.output.md)
+
+
+with rule_log(snakemake):  # noqa: F821
+    main(snakemake)  # noqa: F821
