@@ -9,6 +9,7 @@ from __future__ import annotations
 import json
 import os
 import tempfile
+import textwrap
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
@@ -62,7 +63,7 @@ def write_table(df: pd.DataFrame, csv_path: str | Path, title: str = "", notes: 
         df.to_csv(tmp, index=False, lineterminator="\n")
     parts = [f"# {title}\n" if title else "", markdown_table(df, floatfmt)]
     if notes:
-        parts.append("\n" + notes.strip() + "\n")
+        parts.append("\n" + textwrap.dedent(notes).strip() + "\n")
     write_text("\n".join(p for p in parts if p), md_path)
 
 

@@ -28,6 +28,8 @@ rule model_xml:
         runtime=5,
     benchmark:
         bench("model_xml")
+    log:
+        "results/logs/model_xml.log",
     script:
         "../scripts/model_xml.py"
 
@@ -67,6 +69,8 @@ rule dataset_merge:
         runtime=5,
     benchmark:
         bench("dataset_merge")
+    log:
+        "results/logs/dataset_merge.log",
     script:
         "../scripts/dataset_merge.py"
 
@@ -87,6 +91,8 @@ rule dataset_summary:
         runtime=5,
     benchmark:
         bench("dataset_summary")
+    log:
+        "results/logs/dataset_summary.log",
     script:
         "../scripts/dataset_summary.py"
 
@@ -106,6 +112,8 @@ rule fig02_simulation_model:
         runtime=5,
     benchmark:
         bench("fig02_simulation_model")
+    log:
+        "results/logs/fig02_simulation_model.log",
     script:
         "../scripts/fig02_simulation_model.py"
 
@@ -124,6 +132,8 @@ rule fig06_settling:
         runtime=10,
     benchmark:
         bench("fig06_settling")
+    log:
+        "results/logs/fig06_settling.log",
     script:
         "../scripts/fig06_settling.py"
 
@@ -146,6 +156,8 @@ rule performance_settle:
         runtime=15,
     benchmark:
         bench("performance_settle")
+    log:
+        "results/logs/performance_settle.log",
     script:
         "../scripts/performance_settle.py"
 

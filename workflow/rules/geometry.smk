@@ -13,6 +13,8 @@ rule fig01_kinematic_model:
         runtime=5,
     benchmark:
         bench("fig01_kinematic_model")
+    log:
+        "results/logs/fig01_kinematic_model.log",
     script:
         "../scripts/fig01_kinematic_model.py"
 
@@ -29,6 +31,8 @@ rule fig08_robot_structure:
         runtime=5,
     benchmark:
         bench("fig08_robot_structure")
+    log:
+        "results/logs/fig08_robot_structure.log",
     script:
         "../scripts/fig08_robot_structure.py"
 
@@ -47,6 +51,8 @@ rule table01_geometry:
         runtime=5,
     benchmark:
         bench("table01_geometry")
+    log:
+        "results/logs/table01_geometry.log",
     script:
         "../scripts/table01_geometry.py"
 

@@ -14,6 +14,8 @@ rule assumptions:
         runtime=2,
     benchmark:
         bench("assumptions")
+    log:
+        "results/logs/assumptions.log",
     script:
         "../scripts/assumptions.py"
 
@@ -38,6 +40,8 @@ rule provenance:
         runtime=2,
     benchmark:
         bench("provenance")
+    log:
+        "results/logs/provenance.log",
     script:
         "../scripts/provenance.py"
 

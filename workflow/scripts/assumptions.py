@@ -12,4 +12,5 @@ def main(sm) -> None:
     io.write_text(text, sm.output[0])
 
 
-main(snakemake)  # noqa: F821
+with io.rule_log(snakemake):  # noqa: F821
+    main(snakemake)  # noqa: F821

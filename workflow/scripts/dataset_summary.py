@@ -6,18 +6,25 @@ from cablefk import dataset, io
 from cablefk.robot import Robot
 
 sm = snakemake  # noqa: F821
-robot = Robot.from_config(sm.params.robot)
-df = pd.read_parquet(sm.input.dataset)
-table = dataset.summary(df, sm.params.angle_limit_deg, robot.n_cables)
-params = sm.params.dataset
-notes = f"""
-Kept: converged and every settled angle within {sm.params.angle_limit_deg} deg. Of the kept
-samples a seeded draw puts {params['n_train']} in `train` and {params['n_test']} in `test`
-(the paper: "fewer than 35 thousand" and "about 18 thousand", from "about 50 thousand"); the
-remaining kept samples are `spare` and the others `dropped`; all stay in
-results/dataset.parquet, flagged. Neutral equilibria: the EE can turn without changing its
-height (two taut diagonal cables whose attachment line passes through the centre of mass), so
-the angles are not set by the lengths. The shift is |settled - commanded| of the centre of
-mass (IK at zero angles "assumed correct", as in the paper).
-"""
-io.write_table(table, sm.output.csv, title="Dataset summary", notes=notes, md_path=sm.output.md)
+
+
+def main() -> None:
+    robot = Robot.from_config(sm.params.robot)
+    df = pd.read_parquet(sm.input.dataset)
+    table = dataset.summary(df, sm.params.angle_limit_deg, robot.n_cables)
+    params = sm.params.dataset
+    notes = f"""
+    Kept: converged and every settled angle within {sm.params.angle_limit_deg} deg. Of the kept
+    samples a seeded draw puts {params['n_train']} in `train` and {params['n_test']} in `test`
+    (the paper: "fewer than 35 thousand" and "about 18 thousand", from "about 50 thousand"); the
+    remaining kept samples are `spare` and the others `dropped`; all stay in
+    results/dataset.parquet, flagged. Neutral equilibria: the EE can turn without changing its
+    height (two taut diagonal cables whose attachment line passes through the centre of mass), so
+    the angles are not set by the lengths. The shift is |settled - commanded| of the centre of
+    mass (IK at zero angles "assumed correct", as in the paper).
+    """
+    io.write_table(table, sm.output.csv, title="Dataset summary", notes=notes, md_path=sm.output.md)
+
+
+with io.rule_log(sm):
+    main()

@@ -84,4 +84,5 @@ def main(sm) -> None:
     plots.close(fig)
 
 
-main(snakemake)  # noqa: F821
+with io.rule_log(snakemake):  # noqa: F821
+    main(snakemake)  # noqa: F821

@@ -4,5 +4,12 @@ from cablefk import io, sim
 from cablefk.robot import Robot
 
 sm = snakemake  # noqa: F821
-robot = Robot.from_config(sm.params.robot)
-io.write_text(sim.model_xml(robot, sim.SimParams.from_config(sm.params.sim)), sm.output[0])
+
+
+def main() -> None:
+    robot = Robot.from_config(sm.params.robot)
+    io.write_text(sim.model_xml(robot, sim.SimParams.from_config(sm.params.sim)), sm.output[0])
+
+
+with io.rule_log(sm):
+    main()

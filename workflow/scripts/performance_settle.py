@@ -97,4 +97,5 @@ to the KKT point of eq. 5 (see cablefk.sim).
                    md_path=sm.output.md)
 
 
-main(snakemake)  # noqa: F821
+with io.rule_log(snakemake):  # noqa: F821
+    main(snakemake)  # noqa: F821

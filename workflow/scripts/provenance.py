@@ -8,4 +8,5 @@ def main(sm) -> None:
     io.write_json(record, sm.output[0])
 
 
-main(snakemake)  # noqa: F821
+with io.rule_log(snakemake):  # noqa: F821
+    main(snakemake)  # noqa: F821

@@ -43,4 +43,5 @@ def main(sm) -> None:
                          "of its attachment (PAPER.md section 4).")
 
 
-main(snakemake)  # noqa: F821
+with io.rule_log(snakemake):  # noqa: F821
+    main(snakemake)  # noqa: F821
