@@ -1,0 +1,430 @@
+"""Workspace geometry of a hanging cable robot (eq. 6, Figs. 4-5) and the uniqueness study.
+
+With cable ``i`` taut at length ``L_i`` and its attachment at distance ``|b_i|`` from the
+centre of mass (COM), the COM lies in a spherical shell about the anchor ``a_i`` with radii
+``L_i - |b_i|`` (EE folded onto the cable) to ``L_i + |b_i|`` (EE in line with it), eq. 6.
+With slack cables allowed, the COM lies in the outer balls; an equilibrium exists only if
+they intersect, and the COM rests at the lowest reachable point (PAPER.md sec. 2-1).
+
+The uniqueness study (:func:`uniqueness_study`) tests the paper's claim C3 that this lowest
+point is unique: for many length sets it counts the distinct local minima of eq. 5 found from
+many starts, and releases the simulated EE from random poses inside the workspace to see
+where it comes to rest.
+
+Units SI: m, rad.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures
+import dataclasses
+from collections.abc import Callable, Sequence
+from typing import Any
+
+import numpy as np
+import pandas as pd
+from numpy.typing import ArrayLike, NDArray
+
+from cablefk import statics
+from cablefk.robot import Robot, rotation
+
+FloatArray = NDArray[np.float64]
+
+
+# --------------------------------------------------------------------------- shells, eq. 6
+def shell_radii(robot: Robot, lengths: ArrayLike) -> tuple[FloatArray, FloatArray]:
+    """Inner and outer radii ``(n,)`` of each taut cable's COM shell (eq. 6), m.
+
+    The inner radius is clipped at 0 (an attachment farther from the COM than the cable is
+    long lets the COM reach the anchor itself).
+    """
+    lengths = robot.check_lengths(lengths)
+    arm = np.linalg.norm(robot.attachments, axis=1)
+    return np.maximum(lengths - arm, 0.0), lengths + arm
+
+
+def shell_count(robot: Robot, lengths: ArrayLike, points: ArrayLike,
+                taut: bool = True) -> NDArray[np.int_]:
+    """How many cables' COM sets contain each point: ``(..., 3) -> (...)``.
+
+    Args:
+        taut: count the shells of eq. 6 (every cable taut); ``False`` counts the outer balls
+            (cables may be slack).
+    """
+    pts = np.asarray(points, dtype=float)
+    if pts.shape[-1:] != (3,):
+        raise ValueError(f"points: expected shape (..., 3), got {pts.shape}")
+    inner, outer = shell_radii(robot, lengths)
+    dist = np.linalg.norm(pts[..., None, :] - robot.anchors, axis=-1)
+    inside = dist <= outer
+    if taut:
+        inside &= dist >= inner
+    return inside.sum(axis=-1)
+
+
+def intersection_box(robot: Robot, lengths: ArrayLike, points_per_axis: int = 48,
+                     taut: bool = True, below_anchors: bool = True
+                     ) -> tuple[FloatArray, FloatArray] | None:
+    """Bounding box ``(lo, hi)`` (m) of the intersection of all shells, or None if empty.
+
+    With ``below_anchors`` only the part below the lowest anchor counts (a hanging EE).
+
+    Found by sampling a grid over the outer balls' bounding box, then padded by one grid step
+    (the intersection can be thinner than a step: use enough points).
+    """
+    _, outer = shell_radii(robot, lengths)
+    lo = (robot.anchors - outer[:, None]).max(axis=0)
+    hi = (robot.anchors + outer[:, None]).min(axis=0)
+    if below_anchors:  # the hanging branch; the mirror image above the anchors is not
+        hi[2] = min(hi[2], robot.anchors[:, 2].min())
+    if np.any(lo > hi):
+        return None
+    axes = [np.linspace(lo[k], hi[k], points_per_axis) for k in range(3)]
+    grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1)
+    inside = shell_count(robot, lengths, grid, taut) == robot.n_cables
+    if not inside.any():
+        return None
+    pts = grid[inside]
+    step = (hi - lo) / (points_per_axis - 1)
+    return np.maximum(pts.min(axis=0) - step, lo), np.minimum(pts.max(axis=0) + step, hi)
+
+
+def vertical_slice(robot: Robot, lengths: ArrayLike, y: float, x_range: Sequence[float],
+                   z_range: Sequence[float], points: int = 200,
+                   taut: bool = True) -> tuple[FloatArray, FloatArray, NDArray[np.int_]]:
+    """Shell counts on the vertical plane ``y = const``: ``(x (p,), z (p,), count (p, p))``.
+
+    ``count[j, k]`` is the number of shells holding the point ``(x[k], y, z[j])``.
+    """
+    x = np.linspace(*x_range, points)
+    z = np.linspace(*z_range, points)
+    xx, zz = np.meshgrid(x, z)
+    pts = np.stack([xx, np.full_like(xx, y), zz], axis=-1)
+    return x, z, shell_count(robot, lengths, pts, taut)
+
+
+# --------------------------------------------------------------------------- dataset rows
+#: Pose columns of the dataset (contract: m and rad).
+POSE_COLUMNS = ["x", "y", "z", "alpha", "beta", "gamma"]
+
+
+def length_columns(n: int) -> list[str]:
+    """Cable-length columns ``l1..ln`` of the dataset."""
+    return [f"l{i + 1}" for i in range(n)]
+
+
+def tension_columns(n: int) -> list[str]:
+    """Tension columns ``tension1..n`` of the dataset."""
+    return [f"tension{i + 1}" for i in range(n)]
+
+
+def sample_ids(frame: pd.DataFrame) -> NDArray[np.int_]:
+    """Stable sample ids: the ``sample_id`` column if the dataset has one, else the row."""
+    if "sample_id" in frame:
+        return frame["sample_id"].to_numpy()
+    return np.arange(len(frame))
+
+
+def converged_mask(frame: pd.DataFrame) -> NDArray[np.bool_]:
+    """Rows that settled (``converged``) with a finite pose."""
+    ok = frame["converged"].to_numpy(bool) if "converged" in frame else np.ones(len(frame), bool)
+    return ok & np.all(np.isfinite(frame[POSE_COLUMNS].to_numpy(float)), axis=1)
+
+
+def kept_mask(frame: pd.DataFrame, angle_limit: float) -> NDArray[np.bool_]:
+    """The dataset's kept samples: converged, every angle within ``angle_limit`` (rad)."""
+    angles = frame[POSE_COLUMNS[3:]].to_numpy(float)
+    with np.errstate(invalid="ignore"):
+        inside = np.all(np.abs(angles) <= angle_limit, axis=1)
+    return converged_mask(frame) & inside
+
+
+def pick_example(frame: pd.DataFrame, robot: Robot, angle_limit: float,
+                 row: int | None = None, fraction: Sequence[float] = (0.3, 0.3, 0.5)) -> int:
+    """Row index of the example of Figs. 4-5.
+
+    ``row`` if given; otherwise, among the kept samples with every cable taut, the one whose
+    rest position is nearest the point at ``fraction`` (per axis, 0 = lowest, 1 = highest)
+    of their bounding box: a generic, off-centre pose of any robot.
+    """
+    if row is not None:
+        if not 0 <= row < len(frame):
+            raise ValueError(f"workspace.example_row: {row} is outside the dataset "
+                             f"(0..{len(frame) - 1})")
+        return int(row)
+    frac = np.asarray(fraction, dtype=float)
+    if frac.shape != (3,) or np.any((frac < 0) | (frac > 1)):
+        raise ValueError(f"workspace.example_fraction: expected 3 numbers in [0, 1], "
+                         f"got {fraction}")
+    mask = kept_mask(frame, angle_limit)
+    if "n_taut" in frame:
+        all_taut = mask & (frame["n_taut"].to_numpy() == robot.n_cables)
+        mask = all_taut if all_taut.any() else mask
+    if not mask.any():
+        raise ValueError("dataset: no converged sample within the angle limit to draw")
+    rows = np.flatnonzero(mask)
+    pos = frame[POSE_COLUMNS[:3]].to_numpy(float)[rows]
+    target = pos.min(axis=0) + frac * (pos.max(axis=0) - pos.min(axis=0))
+    return int(rows[np.argmin(np.linalg.norm(pos - target, axis=1))])
+
+
+# --------------------------------------------------------------------------- release poses
+def _max_step(centres: FloatArray, radii: FloatArray, c0: FloatArray, d: FloatArray) -> float:
+    """Largest ``t >= 0`` with ``||c0 + t d - p_i|| <= r_i`` for all i (``c0`` inside)."""
+    w = c0 - centres
+    bq = w @ d
+    disc = bq**2 - (np.einsum("ij,ij->i", w, w) - radii**2)
+    return float(np.min(-bq + np.sqrt(np.maximum(disc, 0.0))))
+
+
+def random_poses_inside(robot: Robot, lengths: ArrayLike, count: int, rng: np.random.Generator,
+                        angle_limit: float, max_tries: int = 50) -> FloatArray:
+    """``(count, 6)`` random poses with every cable no longer than its length.
+
+    Angles are uniform in ``[-angle_limit, angle_limit]`` (rad). The position is the lowest
+    point at that orientation (the SOCP optimum) moved a uniform fraction of the way to the
+    workspace boundary along a random direction, so cables are slack or just taut.
+
+    Raises:
+        ValueError: if no orientation tried admits a position (lengths outside the workspace).
+    """
+    lengths = robot.check_lengths(lengths)
+    solver = statics.socp_solver(robot, "clarabel")
+    poses: list[FloatArray] = []
+    for _ in range(count * max_tries):
+        if len(poses) == count:
+            break
+        angles = rng.uniform(-angle_limit, angle_limit, 3)
+        rot = rotation(angles)
+        res = solver.solve(lengths, rot, tensions=False)
+        direction = rng.normal(size=3)
+        fraction = rng.uniform()
+        if res.status != statics.OPTIMAL:
+            continue
+        direction /= np.linalg.norm(direction)
+        centres = robot.anchors - robot.attachments @ rot.T
+        step = _max_step(centres, lengths, res.position, direction)
+        poses.append(np.r_[res.position + fraction * max(step, 0.0) * direction, angles])
+    if len(poses) < count:
+        raise ValueError(f"lengths: only {len(poses)} of {count} random orientations within "
+                         f"{np.rad2deg(angle_limit):.0f} deg admit a position")
+    return np.array(poses)
+
+
+# --------------------------------------------------------------------------- uniqueness
+@dataclasses.dataclass(frozen=True)
+class UniquenessSettings:
+    """Settings of :func:`uniqueness_study`.
+
+    Attributes:
+        starts: eq. 5 SLSQP starts per length set.
+        releases: simulated releases per length set.
+        release_angle: release angles uniform in ``+-release_angle``, rad.
+        workspace_angle: minima with all angles within this are inside the workspace, rad.
+        match_tol: a rest pose within this distance (COM and attachment points, m) of a
+            minimum has come to rest at it.
+    """
+
+    starts: int = 50
+    releases: int = 10
+    release_angle: float = np.pi / 4
+    workspace_angle: float = np.pi / 4
+    match_tol: float = 5e-4
+
+    def __post_init__(self) -> None:
+        if self.starts < 1 or self.releases < 0:
+            raise ValueError("uniqueness.starts must be >= 1 and uniqueness.releases >= 0")
+        if not self.match_tol > 0:
+            raise ValueError("uniqueness.match_tol_m: must be positive")
+
+
+#: ``settler_factory(robot) -> object with .settle(lengths, initial_pose=...)`` returning a
+#: result with ``.pose`` (6,) and ``.converged`` (cablefk.sim.SettleResult by contract).
+SettlerFactory = Callable[[Robot], Any]
+
+
+def study_length_set(robot: Robot, lengths: ArrayLike, seed: np.random.SeedSequence,
+                     settings: UniquenessSettings, params: statics.StaticsParams,
+                     settler: Any | None) -> dict[str, Any]:
+    """Distinct minima of eq. 5 and simulated rest poses for one length set (one table row)."""
+    lengths = robot.check_lengths(lengths)
+    start_seed, release_seed = seed.spawn(2)
+    eq = statics.lowest_equilibrium(robot, lengths, starts=settings.starts,
+                                    seed=np.random.default_rng(start_seed), params=params)
+    row: dict[str, Any] = {"status": eq.status, "n_converged": eq.n_converged,
+                           "n_local_minima": eq.n_local_minima,
+                           "unique_lowest": eq.unique_lowest}
+    row |= dict(zip(["x", "y", "z", "alpha", "beta", "gamma"], eq.pose, strict=True))
+    inside = np.all(np.abs(eq.minima[:, 3:]) <= settings.workspace_angle, axis=1)
+    row["n_minima_in_workspace"] = int(inside.sum())
+    row["lowest_in_workspace"] = bool(inside[0]) if len(inside) else False
+    row["n_taut"] = int(eq.taut.sum())
+    row["basin_share_lowest"] = (eq.minima_counts[0] / eq.n_converged) if eq.n_converged else 0.0
+    row["height_gap_m"] = (eq.minima[1, 2] - eq.minima[0, 2]) if eq.n_local_minima > 1 \
+        else np.nan
+    # Minima tied in height with the lowest may still share its COM (the EE turning about a
+    # line through the COM, e.g. two diagonal attachments coplanar with it): the position is
+    # then unique although the pose is not.
+    tied = eq.minima[:, 2] - eq.minima[0, 2] <= params.minima_height_tol if eq.n_local_minima \
+        else np.zeros(0, bool)
+    spread = np.linalg.norm(eq.minima[tied, :3] - eq.minima[0, :3], axis=1)
+    row["lowest_position_unique"] = bool(eq.n_local_minima) and bool(
+        np.all(spread < params.minima_tol))
+    row["wrench_residual_n"] = eq.residual
+    # The paper's geometric argument (Fig. 5): the COM rests at the lowest point of the shell
+    # intersection. The lowest point of the outer balls (L_i + |b_i|) is only a lower bound:
+    # each cable may use its own EE orientation there. How far below the rest COM is it?
+    bound = statics.outer_ball_lowest_point(robot, lengths, tensions=False)
+    row["shell_lowest_gap_m"] = float(eq.pose[2] - bound.position[2])
+    row["shell_lowest_distance_m"] = float(np.linalg.norm(eq.pose[:3] - bound.position))
+    row |= _releases(robot, lengths, eq, np.random.default_rng(release_seed), settings,
+                     settler)
+    return row
+
+
+def _releases(robot: Robot, lengths: FloatArray, eq: statics.EquilibriumResult,
+              rng: np.random.Generator, settings: UniquenessSettings,
+              settler: Any | None) -> dict[str, Any]:
+    """Release the simulated EE from random poses; where does it come to rest?"""
+    out: dict[str, Any] = {"n_releases": 0, "n_release_converged": 0, "n_release_at_lowest": 0,
+                           "n_release_at_lowest_position": 0, "n_release_at_other_minimum": 0,
+                           "release_max_distance_m": np.nan,
+                           "release_max_com_distance_m": np.nan}
+    if settler is None or settings.releases == 0 or eq.status != statics.OPTIMAL:
+        return out
+    poses = random_poses_inside(robot, lengths, settings.releases, rng, settings.release_angle)
+    distances, com_distances = [], []
+    for pose in poses:
+        res = settler.settle(lengths, initial_pose=pose)
+        out["n_releases"] += 1
+        if not bool(res.converged) or not np.all(np.isfinite(res.pose)):
+            continue
+        out["n_release_converged"] += 1
+        d = statics.pose_distance(robot, np.asarray(res.pose), eq.minima)
+        distances.append(d[0])
+        com_distances.append(float(np.linalg.norm(np.asarray(res.pose)[:3] - eq.pose[:3])))
+        out["n_release_at_lowest_position"] += int(com_distances[-1] < settings.match_tol)
+        if d[0] < settings.match_tol:
+            out["n_release_at_lowest"] += 1
+        elif d.min() < settings.match_tol:
+            out["n_release_at_other_minimum"] += 1
+    if distances:
+        out["release_max_distance_m"] = float(np.max(distances))
+        out["release_max_com_distance_m"] = float(np.max(com_distances))
+    return out
+
+
+# One robot and settler per worker process, built once (MuJoCo models do not cross processes).
+_WORKER: dict[str, Any] = {}
+
+
+def _init_worker(robot: Robot, settings: UniquenessSettings, params: statics.StaticsParams,
+                 factory: SettlerFactory | None) -> None:
+    _WORKER.update(robot=robot, settings=settings, params=params,
+                   settler=None if factory is None else factory(robot))
+
+
+def _worker_task(task: tuple[FloatArray, np.random.SeedSequence]) -> dict[str, Any]:
+    lengths, seed = task
+    return study_length_set(_WORKER["robot"], lengths, seed, _WORKER["settings"],
+                            _WORKER["params"], _WORKER["settler"])
+
+
+def uniqueness_study(robot: Robot, length_sets: ArrayLike, seed: np.random.SeedSequence,
+                     settings: UniquenessSettings, params: statics.StaticsParams,
+                     settler_factory: SettlerFactory | None, workers: int = 1,
+                     progress: Callable[[Any], Any] | None = None) -> pd.DataFrame:
+    """One row per length set (see :func:`study_length_set`), ``set_id`` in input order.
+
+    Each set gets its own child seed, so the table does not depend on ``workers`` or on the
+    order the processes finish in.
+
+    Args:
+        length_sets: ``(m, n)`` cable lengths, m.
+        settler_factory: builds the simulated robot once per process (picklable when
+            ``workers > 1``); ``None`` skips the releases.
+        workers: processes (1 = run here).
+        progress: optional wrapper of the result iterator (e.g. ``tqdm``).
+    """
+    sets = robot.check_lengths(np.atleast_2d(length_sets), "length_sets")
+    if sets.ndim != 2:
+        raise ValueError(f"length_sets: expected shape (m, n), got {sets.shape}")
+    tasks = list(zip(sets, seed.spawn(len(sets)), strict=True))
+    wrap = progress or (lambda it: it)
+    init = (robot, settings, params, settler_factory)
+    if workers <= 1:
+        _init_worker(*init)
+        rows = [_worker_task(t) for t in wrap(tasks)]
+    else:
+        with concurrent.futures.ProcessPoolExecutor(max_workers=workers, initializer=_init_worker,
+                                                    initargs=init) as pool:
+            rows = list(wrap(pool.map(_worker_task, tasks, chunksize=4)))
+    frame = pd.DataFrame(rows)
+    frame.insert(0, "set_id", np.arange(len(sets)))
+    for i in range(robot.n_cables):
+        frame.insert(1 + i, f"l{i + 1}", sets[:, i])
+    return frame
+
+
+def summarise_uniqueness(table: pd.DataFrame, settings: UniquenessSettings) -> pd.DataFrame:
+    """The evidence table: one ``id, quantity, value, share_pct`` row per finding.
+
+    ``id`` is a short stable key (for the comparison with the paper), ``share_pct`` the value
+    as a percentage of the count it is a share of (empty when it is not a share).
+    """
+    ok = table[table["status"] == statics.OPTIMAL]
+    sets = len(table)
+    multi = ok[ok["n_local_minima"] > 1]
+    rel = int(table["n_releases"].sum())
+    conv = int(table["n_release_converged"].sum())
+    gaps_mm = 1e3 * multi["height_gap_m"]
+
+    def mean_or_nan(values: pd.Series, scale: float = 1.0) -> float:
+        return scale * float(values.mean()) if len(values) else np.nan
+
+    rows = [
+        ("length_sets", "length sets", sets, None),
+        ("sets_solved", "sets with an equilibrium found", len(ok), sets),
+        ("starts_per_set", "eq. 5 starts per set", settings.starts, None),
+        ("sets_one_minimum", "sets with exactly one local minimum",
+         int((ok["n_local_minima"] == 1).sum()), len(ok)),
+        ("sets_several_minima", "sets with two or more local minima", len(multi), len(ok)),
+        ("most_minima", "most local minima in one set",
+         int(ok["n_local_minima"].max()) if len(ok) else 0, None),
+        ("sets_one_minimum_in_workspace", "sets with one local minimum inside the angle limit",
+         int((ok["n_minima_in_workspace"] == 1).sum()), len(ok)),
+        ("sets_unique_lowest", "sets whose lowest minimum is unique (no tie in height)",
+         int(ok["unique_lowest"].sum()), len(ok)),
+        ("sets_unique_lowest_position", "sets whose lowest COM position is unique",
+         int(ok["lowest_position_unique"].sum()), len(ok)),
+        ("median_gap_mm", "median height gap to the second minimum, mm",
+         float(np.median(gaps_mm)) if len(multi) else np.nan, None),
+        ("smallest_gap_mm", "smallest height gap to the second minimum, mm",
+         float(gaps_mm.min()) if len(multi) else np.nan, None),
+        ("basin_share_lowest_pct", "mean share of starts ending at the lowest minimum, %",
+         mean_or_nan(ok["basin_share_lowest"], 100.0), None),
+        ("shell_lowest_gap_median_mm", "median height of the rest COM above the lowest point "
+         "of the outer shells (eq. 6), mm", float(1e3 * ok["shell_lowest_gap_m"].median())
+         if len(ok) else np.nan, None),
+        ("shell_lowest_gap_max_mm", "largest height of the rest COM above the lowest point of "
+         "the outer shells, mm", float(1e3 * ok["shell_lowest_gap_m"].max())
+         if len(ok) else np.nan, None),
+        ("releases", "simulated releases", rel, None),
+        ("releases_settled", "releases that settled", conv, rel),
+        ("releases_at_lowest", "releases at rest at the lowest minimum",
+         int(table["n_release_at_lowest"].sum()), conv),
+        ("releases_at_lowest_position", "releases at rest at the lowest COM position",
+         int(table["n_release_at_lowest_position"].sum()), conv),
+        ("releases_at_other_minimum", "releases at rest at another local minimum",
+         int(table["n_release_at_other_minimum"].sum()), conv),
+        ("releases_elsewhere", "releases at rest at no minimum eq. 5 found",
+         conv - int(table["n_release_at_lowest"].sum())
+         - int(table["n_release_at_other_minimum"].sum()), conv),
+        ("largest_rest_distance_mm", "largest rest distance from the lowest minimum, mm",
+         1e3 * float(table["release_max_distance_m"].max()) if conv else np.nan, None),
+        ("largest_rest_com_distance_mm", "largest rest COM distance from the lowest, mm",
+         1e3 * float(table["release_max_com_distance_m"].max()) if conv else np.nan, None),
+    ]
+    return pd.DataFrame([{"id": key, "quantity": name, "value": float(value),
+                          "share_pct": 100.0 * value / of if of else np.nan}
+                         for key, name, value, of in rows])

@@ -1,0 +1,135 @@
+# Statics: convex validation of the dataset, the uniqueness study, the workspace figures (4, 5)
+# and the timing of the FK methods (cablefk.statics, cablefk.workspace).
+
+
+rule validation_equilibrium:
+    input:
+        dataset="results/dataset.parquet",
+    output:
+        csv="reports/validation_equilibrium.csv",
+        md="reports/validation_equilibrium.md",
+        samples="results/validation_equilibrium.parquet",
+    params:
+        robot=config["robot"],
+        # Only the SOCP settings: the eq. 5 keys do not change this table.
+        statics={k: config["statics"][k] for k in ("taut_tol_m", "socp_batch_size", "clarabel")},
+        validation=config["validation"],
+        angle_limit_deg=config["angle_limit_deg"],
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=30,
+    log:
+        "results/logs/validation_equilibrium.log",
+    benchmark:
+        bench("validation_equilibrium")
+    script:
+        "../scripts/validation_equilibrium.py"
+
+
+rule uniqueness:
+    input:
+        dataset="results/dataset.parquet",
+    output:
+        csv="reports/uniqueness.csv",
+        md="reports/uniqueness.md",
+        sets="results/uniqueness_sets.parquet",
+    params:
+        robot=config["robot"],
+        statics=config["statics"],
+        uniqueness=config["uniqueness"],
+        sim=SIM_SETTLE,  # from data.smk: the settler keys only
+        seed=config["seed"],
+        angle_limit_deg=config["angle_limit_deg"],
+    threads: 2
+    resources:
+        mem_mb=2000,
+        runtime=60,
+    log:
+        "results/logs/uniqueness.log",
+    benchmark:
+        bench("uniqueness")
+    script:
+        "../scripts/uniqueness.py"
+
+
+rule fig04_cable_shell:
+    input:
+        dataset="results/dataset.parquet",
+    output:
+        "figures/fig04_cable_shell.png",
+    params:
+        robot=config["robot"],
+        workspace=config["workspace"],
+        angle_limit_deg=config["angle_limit_deg"],
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    log:
+        "results/logs/fig04_cable_shell.log",
+    benchmark:
+        bench("fig04_cable_shell")
+    script:
+        "../scripts/fig04_cable_shell.py"
+
+
+rule fig05_workspace_intersection:
+    input:
+        dataset="results/dataset.parquet",
+    output:
+        "figures/fig05_workspace_intersection.png",
+    params:
+        robot=config["robot"],
+        statics=config["statics"],
+        workspace=config["workspace"],
+        angle_limit_deg=config["angle_limit_deg"],
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    log:
+        "results/logs/fig05_workspace_intersection.log",
+    benchmark:
+        bench("fig05_workspace_intersection")
+    script:
+        "../scripts/fig05_workspace_intersection.py"
+
+
+rule performance_fk_methods:
+    input:
+        dataset="results/dataset.parquet",
+        fk_model="results/fk_model.json",
+    output:
+        csv="reports/performance_fk_methods.csv",
+        md="reports/performance_fk_methods.md",
+    params:
+        robot=config["robot"],
+        statics=config["statics"],
+        sim=SIM_SETTLE,  # from data.smk: the settler keys only
+        benchmarks=config["benchmarks"],
+        control_rate=config["control"]["rate"],
+        seed=config["seed"],
+        angle_limit_deg=config["angle_limit_deg"],
+    # One thread: the timings must not compete with each other.
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=20,
+    log:
+        "results/logs/performance_fk_methods.log",
+    benchmark:
+        bench("performance_fk_methods")
+    script:
+        "../scripts/performance_fk_methods.py"
+
+
+localrules: fig04_cable_shell, fig05_workspace_intersection
+
+ALL_TARGETS += [
+    "reports/validation_equilibrium.csv",
+    "reports/uniqueness.csv",
+    "figures/fig04_cable_shell.png",
+    "figures/fig05_workspace_intersection.png",
+    "reports/performance_fk_methods.csv",
+]
