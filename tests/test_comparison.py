@@ -82,3 +82,29 @@ def test_summary_counts_every_verdict(published, run_dir):
     assert counts.sum() == len(table) and counts["better"] == 1
     top = comparison.biggest_differences(table, k=1)
     assert top["id"].tolist() == ["mae"]
+
+
+def test_trend_and_ratio_specs(tmp_path):
+    pd.DataFrame({"d": [0, 20, 40, 60], "err": [1.0, 2.0, 2.5, 4.0]}).to_csv(
+        tmp_path / "size.csv", index=False)
+    published = pd.DataFrame({"id": ["claim_trend", "claim_ratio"], "value": [math.nan] * 2,
+                              "unit": ["claim"] * 2})
+    s = {"claim_trend": {"source": "size.csv", "column": "err", "agg": "spearman",
+                         "against": "d", "claim": {"op": ">=", "threshold": 0.9}},
+         "claim_ratio": {"source": "size.csv", "where": {"d": 60}, "column": "err",
+                         "divide_by": {"source": "size.csv", "where": {"d": 0}, "column": "err"},
+                         "times": {"source": "config:k"},
+                         "claim": {"op": ">", "threshold": 1.0}}}
+    table = comparison.compare(published, s, {"k": 0.5}, tmp_path).set_index("id")
+    assert table.loc["claim_trend", "ours"] == pytest.approx(1.0)
+    assert table.loc["claim_ratio", "ours"] == pytest.approx(2.0)
+    assert (table["verdict"] == "reproduced").all()
+
+
+def test_variants_stand_beside_the_primary_row(published, run_dir):
+    s = specs()
+    s["mae"] = [s["mae"], {**s["mae"], "variant": "alpha", "where": {"output": "alpha"}}]
+    table = comparison.compare(published, s, {"control": {"kp": 3.4}}, run_dir).set_index("id")
+    assert table.loc["mae", "ours"] == pytest.approx(2.0)
+    assert table.loc["mae@alpha", "ours"] == pytest.approx(9.0)
+    assert table.loc["mae@alpha", "verdict"] == "reproduced"

@@ -9,6 +9,10 @@ used), never typed in. Spec entry keys:
 - ``column``: the column holding the number; ``agg``: how to reduce the filtered rows
   (``mean``, ``max``, ``min``, ``sum``, ``first``, ``count``; default ``first``).
 - ``scale``: factor applied to our value to bring it to the published unit (default 1).
+- ``agg: spearman`` with ``against: <column>``: the rank correlation of ``column`` with
+  another column (a trend, for claims such as "a smaller EE follows the path more closely").
+- ``times`` / ``divide_by``: a nested spec whose value multiplies / divides ours (ratios such
+  as "MLP error over LoLiMoT error" or "eq. 5 query time over the control period").
 - ``tolerance`` (absolute, in the published unit) or ``rel_tolerance`` (fraction).
 - ``better``: ``lower`` or ``higher`` when one direction is an improvement; absent when any
   difference is just a difference.
@@ -16,6 +20,9 @@ used), never typed in. Spec entry keys:
   ``reproduced`` when ``ours op threshold`` holds and ``differs`` otherwise.
 - ``not_reproducible``: a reason; the row gets that verdict and no value.
 - ``note``: one line shown with the row.
+
+An id's spec may also be a list of such entries, each with a ``variant`` name: the first
+answers the id, the others get rows ``<id>@<variant>`` (our extensions beside the replica).
 """
 
 from __future__ import annotations
@@ -55,8 +62,18 @@ def our_value(spec: Mapping[str, Any], config: Mapping[str, Any],
             if table.empty:
                 raise ValueError(f"comparison: no row of {source} matches {spec.get('where')}")
             column = table[spec["column"]]
-            value = column.iloc[0] if agg == "first" else getattr(column, _AGG[agg])()
-    return float(value) * float(spec.get("scale", 1.0))
+            if agg == "first":
+                value = column.iloc[0]
+            elif agg == "spearman":
+                value = column.corr(table[spec["against"]], method="spearman")
+            else:
+                value = getattr(column, _AGG[agg])()
+    value = float(value) * float(spec.get("scale", 1.0))
+    if "times" in spec:
+        value *= our_value(spec["times"], config, read)
+    if "divide_by" in spec:
+        value /= our_value(spec["divide_by"], config, read)
+    return value
 
 
 def judge(published: float, ours: float, spec: Mapping[str, Any]) -> tuple[str, str]:
@@ -99,19 +116,27 @@ def compare(published: pd.DataFrame, specs: Mapping[str, Mapping[str, Any]],
         raise KeyError(f"comparison: no spec for published ids {missing}")
     rows = []
     for rec in published.itertuples(index=False):
-        spec = specs[rec.id]
         pub = float(rec.value) if pd.notna(rec.value) and str(rec.value) != "" else math.nan
-        if "not_reproducible" in spec:
-            rows.append({"id": rec.id, "published": pub, "ours": math.nan, "unit": rec.unit,
-                         "verdict": "not reproducible here", "tolerance": "",
-                         "note": spec["not_reproducible"]})
-            continue
-        ours = our_value(spec, config, read)
-        verdict, tol = judge(pub, ours, spec)
-        rows.append({"id": rec.id, "published": pub, "ours": ours, "unit": rec.unit,
-                     "verdict": verdict, "tolerance": tol, "note": spec.get("note", "")})
+        variants = specs[rec.id] if isinstance(specs[rec.id], list) else [specs[rec.id]]
+        for k, spec in enumerate(variants):
+            # The first variant answers the published id; others (e.g. our improved model)
+            # stand beside it as "<id>@<variant>".
+            row_id = rec.id if k == 0 else f"{rec.id}@{spec['variant']}"
+            rows.append(_row(row_id, pub, rec.unit, spec, config, read))
     return pd.DataFrame(rows, columns=["id", "published", "ours", "unit", "verdict",
                                        "tolerance", "note"])
+
+
+def _row(row_id: str, pub: float, unit: str, spec: Mapping[str, Any],
+         config: Mapping[str, Any], read: Callable[[str], pd.DataFrame]) -> dict[str, Any]:
+    if "not_reproducible" in spec:
+        return {"id": row_id, "published": pub, "ours": math.nan, "unit": unit,
+                "verdict": "not reproducible here", "tolerance": "",
+                "note": spec["not_reproducible"]}
+    ours = our_value(spec, config, read)
+    verdict, tol = judge(pub, ours, spec)
+    return {"id": row_id, "published": pub, "ours": ours, "unit": unit, "verdict": verdict,
+            "tolerance": tol, "note": spec.get("note", "")}
 
 
 def summary(table: pd.DataFrame) -> pd.DataFrame:
