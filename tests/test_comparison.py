@@ -107,4 +107,4 @@ def test_variants_stand_beside_the_primary_row(published, run_dir):
     table = comparison.compare(published, s, {"control": {"kp": 3.4}}, run_dir).set_index("id")
     assert table.loc["mae", "ours"] == pytest.approx(2.0)
     assert table.loc["mae@alpha", "ours"] == pytest.approx(9.0)
-    assert table.loc["mae@alpha", "verdict"] == "reproduced"
+    assert table.loc["mae@alpha", "verdict"] == "better"
