@@ -6,7 +6,7 @@ used), never typed in. Spec entry keys:
 
 - ``source``: a table path (CSV) relative to the run's directory, or ``config:<dotted.key>``.
 - ``where``: ``{column: value}`` filters on the table (optional).
-- ``column``: the column holding the number; ``agg``: how to reduce the filtered rows
+- ``column``: the column holding the number (a list: their mean, row by row); ``agg``: how to reduce the filtered rows
   (``mean``, ``max``, ``min``, ``sum``, ``first``, ``count``; default ``first``).
 - ``scale``: factor applied to our value to bring it to the published unit (default 1).
 - ``agg: spearman`` with ``against: <column>``: the rank correlation of ``column`` with
@@ -61,7 +61,9 @@ def our_value(spec: Mapping[str, Any], config: Mapping[str, Any],
         else:
             if table.empty:
                 raise ValueError(f"comparison: no row of {source} matches {spec.get('where')}")
-            column = table[spec["column"]]
+            cols = spec["column"]
+            # A list of columns is averaged across them first (e.g. mae_x_mm, mae_y_mm, ...).
+            column = table[cols].mean(axis=1) if isinstance(cols, list) else table[cols]
             if agg == "first":
                 value = column.iloc[0]
             elif agg == "spearman":

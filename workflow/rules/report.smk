@@ -25,6 +25,55 @@ localrules: assumptions
 ALL_TARGETS += ["reports/assumptions.md"]
 
 
+def comparison_sources():
+    """Every table the comparison spec reads (so the rule reruns when one changes)."""
+    import yaml
+
+    with open(repo_path("workflow/data/comparison.yaml")) as fh:
+        specs = yaml.safe_load(fh)["specs"]
+    sources = set()
+
+    def visit(spec):
+        for item in spec if isinstance(spec, list) else [spec]:
+            if "source" in item and not item["source"].startswith("config:"):
+                sources.add(item["source"])
+            for key in ("times", "divide_by"):
+                if key in item:
+                    visit(item[key])
+
+    for spec in specs.values():
+        visit(spec)
+    return sorted(sources)
+
+
+rule comparison:
+    input:
+        spec=repo_path("workflow/data/comparison.yaml"),
+        published=repo_path("reports/published.csv"),
+        tables=comparison_sources(),
+    output:
+        csv=report("reports/comparison.csv", caption="../report/comparison.rst", category="Report"),
+        md="reports/comparison.md",
+        headline="reports/headline.md",
+    params:
+        config=config,
+    threads: 1
+    resources:
+        mem_mb=300,
+        runtime=2,
+    log:
+        "results/logs/comparison.log",
+    benchmark:
+        bench("comparison")
+    script:
+        "../scripts/comparison.py"
+
+
+localrules: comparison
+
+ALL_TARGETS += ["reports/comparison.csv", "reports/headline.md"]
+
+
 rule provenance:
     input:
         targets=lambda wc: [t for t in ALL_TARGETS if t != "reports/provenance.json"],

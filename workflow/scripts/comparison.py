@@ -1,0 +1,48 @@
+"""reports/comparison.{csv,md} and reports/headline.md: every published number against ours."""
+
+import pandas as pd
+import yaml
+
+from cablefk import comparison, io
+
+
+def fmt(value: float) -> str:
+    return "" if pd.isna(value) else f"{value:.4g}"
+
+
+def headline(table: pd.DataFrame, ids: list[str]) -> str:
+    rows = table.set_index("id").loc[ids].reset_index()
+    view = pd.DataFrame({
+        "quantity": rows["id"], "paper": rows["published"].map(fmt), "ours": rows["ours"].map(fmt),
+        "unit": rows["unit"], "verdict": rows["verdict"], "what": rows["note"]})
+    return ("Computed by the pipeline from this run's tables "
+            "(all rows: `reports/comparison.md`):\n\n" + io.markdown_table(view))
+
+
+def main(sm) -> None:
+    with open(sm.input.spec) as fh:
+        doc = yaml.safe_load(fh)
+    published = pd.read_csv(sm.input.published)
+    table = comparison.compare(published, doc["specs"], sm.params.config, run_dir=".")
+    table.to_csv(sm.output.csv, index=False, lineterminator="\n")
+    counts = comparison.summary(table)
+    gaps = comparison.biggest_differences(table, k=6)
+    claims = table[table["id"].str.startswith("claim_")]
+    text = "\n".join([
+        "# Comparison with the paper", "",
+        "Every number of `reports/published.csv` beside the value this pipeline computed. "
+        "Rows `<id>@<variant>` stand beside the paper's id (for instance our improved model). "
+        "Verdicts: `reproduced` within the stated tolerance, `better`/`worse` where one "
+        "direction is an improvement, `differs` otherwise (claims: the evidence does not "
+        "support the claim as stated), `not reproducible here`.", "",
+        "## Summary", "", io.markdown_table(counts),
+        "## Claims", "", io.markdown_table(claims),
+        "## Biggest differences (ours / paper)", "", io.markdown_table(gaps),
+        "## Every row", "", io.markdown_table(table),
+        "Decisions behind these numbers: `reports/assumptions.md`.", ""])
+    io.write_text(text, sm.output.md)
+    io.write_text(headline(table, doc["headline"]), sm.output.headline)
+
+
+with io.rule_log(snakemake):  # noqa: F821
+    main(snakemake)  # noqa: F821
