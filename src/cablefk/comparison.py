@@ -6,8 +6,9 @@ used), never typed in. Spec entry keys:
 
 - ``source``: a table path (CSV) relative to the run's directory, or ``config:<dotted.key>``.
 - ``where``: ``{column: value}`` filters on the table (optional).
-- ``column``: the column holding the number (a list: their mean, row by row); ``agg``: how to reduce the filtered rows
-  (``mean``, ``max``, ``min``, ``sum``, ``first``, ``count``; default ``first``).
+- ``column``: the column holding the number (a list: their mean, row by row).
+- ``agg``: how to reduce the filtered rows (``mean``, ``max``, ``min``, ``sum``, ``first``,
+  ``count``; default ``first``).
 - ``scale``: factor applied to our value to bring it to the published unit (default 1).
 - ``agg: spearman`` with ``against: <column>``: the rank correlation of ``column`` with
   another column (a trend, for claims such as "a smaller EE follows the path more closely").
@@ -38,7 +39,7 @@ import pandas as pd
 from cablefk.assumptions import config_value
 
 VERDICTS = ("reproduced", "better", "worse", "differs", "not reproducible here")
-_OPS: dict[str, Callable[[float, float], bool]] = {
+OPS: dict[str, Callable[[float, float], bool]] = {
     ">=": operator.ge, "<=": operator.le, ">": operator.gt, "<": operator.lt}
 _AGG = {"mean": "mean", "max": "max", "min": "min", "sum": "sum"}
 
@@ -82,7 +83,7 @@ def judge(published: float, ours: float, spec: Mapping[str, Any]) -> tuple[str, 
     """Verdict and the tolerance text for one numeric row."""
     if "claim" in spec:
         op, threshold = spec["claim"]["op"], float(spec["claim"]["threshold"])
-        holds = _OPS[op](ours, threshold)
+        holds = OPS[op](ours, threshold)
         return ("reproduced" if holds else "differs"), f"claim holds if ours {op} {threshold:g}"
     if "rel_tolerance" in spec:
         tol = abs(published) * float(spec["rel_tolerance"])

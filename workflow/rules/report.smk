@@ -74,6 +74,37 @@ localrules: comparison
 ALL_TARGETS += ["reports/comparison.csv", "reports/headline.md"]
 
 
+def goal_sources():
+    import yaml
+
+    with open(repo_path("workflow/data/performance_goals.yaml")) as fh:
+        return sorted({g["source"] for g in yaml.safe_load(fh).values()})
+
+
+rule performance:
+    input:
+        goals=repo_path("workflow/data/performance_goals.yaml"),
+        tables=goal_sources(),
+    output:
+        csv=report("reports/performance.csv", caption="../report/performance.rst", category="Report"),
+        md="reports/performance.md",
+    threads: 1
+    resources:
+        mem_mb=300,
+        runtime=2,
+    log:
+        "results/logs/performance.log",
+    benchmark:
+        bench("performance")
+    script:
+        "../scripts/performance.py"
+
+
+localrules: performance
+
+ALL_TARGETS += ["reports/performance.csv"]
+
+
 rule provenance:
     input:
         targets=lambda wc: [t for t in ALL_TARGETS if t != "reports/provenance.json"],
