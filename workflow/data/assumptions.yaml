@@ -44,3 +44,106 @@ entries:
     decision: "Minimise the height of the centre of mass subject to every cable no longer than its length (slack allowed)."
     reason: "That is the static equilibrium of a body on inextensible cables that can go slack: the text's own argument (a released EE settles at the lowest point)."
     measured: "reports/validation_equilibrium.md, reports/uniqueness.md"
+  - id: simulation_model
+    paper: "Sec. 2-1, Sec. 8 item 5"
+    question: "The SimMechanics model: cables as chains of massive cylindrical elements, count varying with length; stiffness, damping, winch model and settling time unknown."
+    decision: "The data come from a MuJoCo rigid end-effector on massless, inextensible, slack-able cables (one limited spatial tendon per cable, range [0, L_i]). Massive, elastic cables appear only in the emulated plant (cablefk.emulated)."
+    reason: "The paper's data are quasi-static rest poses, which depend only on geometry, mass and which cables are taut; a massless-cable model gives those exactly (every sample is checked against the convex program), and the cable-mass effect is measured separately."
+    keys: [sim.timestep, sim.tendon_timeconst, sim.linear_damping, sim.angular_damping]
+    measured: "reports/validation_equilibrium.md; reports/emulated_experiment.md (cable_density row)"
+  - id: settling
+    paper: "Sec. 2-1 (Fig. 6), procedure step 4"
+    question: "How long the model was left to settle and with what dissipation."
+    decision: "Dynamic relaxation with fictitious masses (mass and inertia / s, gravity x s, so weight and tensions stay physical), mass-proportional damping, a stopping test on displacement, rotation and speed every check_every steps, then Newton refinement of the KKT conditions of eq. 5 for the taut set MuJoCo found; a refinement is accepted only at a local minimum."
+    reason: "Only the rest pose matters; this reaches it in ~50 steps (0.65 ms per sample) instead of thousands, and the refinement removes the soft tendon limit's stretch."
+    keys: [sim.relaxation_speedup, sim.relaxation_damping_rate, sim.check_every, sim.stop_displacement, sim.stop_rotation_deg, sim.stop_speed, sim.refine]
+    measured: "reports/performance_settle.md; figures/fig06_settling.png"
+  - id: sweeps
+    paper: "Sec. 3, Sec. 8 item 7"
+    question: "The layer-by-layer sweeps: bounds, spacing, commanded orientation, and whether IK used the b_i."
+    decision: "One sweep per z layer, lines back and forth along y stepping in x, commanded angles zero, IK with the b_i (eq. 1); bounds chosen so that well over 53,000 samples survive the 45 deg filter and the helix lies inside."
+    reason: "'Layer-by-layer linear motions' with IK 'assumed correct'; zero commanded angles is the only orientation a 4-cable robot cannot be told otherwise."
+    keys: [sweeps.x, sweeps.y, sweeps.z, sweeps.spacing, sweeps.line_axis]
+    measured: "reports/dataset_summary.md (commanded-to-settled shift, kept and dropped counts)"
+  - id: data_split
+    paper: "Sec. 3, Sec. 8 item 10"
+    question: "35k + 18k > 50k; the test set is 'about 18 thousand' and later 'about 20000'."
+    decision: "A seeded draw of 35,000 train and 18,000 test samples from the kept samples; the surplus is marked spare, the rest dropped; all stay in the dataset, flagged."
+    reason: "The brief fixes 35,000 / 18,000; keeping every sample and its flag makes the counts auditable."
+    keys: [dataset.n_train, dataset.n_test, seed]
+    measured: "reports/dataset_summary.md; reports/comparison.md (dataset_* rows)"
+  - id: angle_filter
+    paper: "Sec. 3, eq. 5"
+    question: "Whether the 45 deg bound constrains eq. 5 or filters the data."
+    decision: "eq. 5 is solved unbounded (the physical rest pose); the 45 deg limit filters the settled samples."
+    reason: "An optimum that sits on an artificial angle bound is not an equilibrium of the robot; filtering keeps the data physical and still limits the workspace as the paper says."
+    keys: [angle_limit_deg, statics.angle_bound_deg]
+    measured: "reports/dataset_summary.md (dropped by the angle filter)"
+  - id: neutral_equilibria
+    paper: "Sec. 2-1 (claim C3)"
+    question: "The paper claims a unique FK solution."
+    decision: "Reported as found: the centre-of-mass position is unique, but when only a diagonal pair of cables is taut the EE can spin about the line through them at no height cost, so the angles are not set by the lengths. Such samples keep the angle reached by continuation and are flagged neutral where detected."
+    reason: "The paper's robot has its attachments in the COM plane, symmetric about the COM; the spin is a real family of equilibria, not a numerical artefact."
+    measured: "reports/uniqueness.md; reports/comparison.md (claim_unique_fk rows)"
+  - id: tensions
+    paper: "eq. 5 (multipliers)"
+    question: "With 4 taut cables the fixed-orientation duals are not unique."
+    decision: "Tensions from the static force and moment balance at the rest pose (minimum norm when statically indeterminate); the raw duals are kept beside them."
+    reason: "The moment balance picks the physical tensions; the duals of the fixed-orientation program only balance forces."
+    keys: [validation.tension_tol_fraction]
+    measured: "reports/validation_equilibrium.md"
+  - id: uniqueness_setup
+    paper: "Sec. 2-1, Fig. 5"
+    question: "How to test 'the FK solution is unique'."
+    decision: "500 kept length sets, 50 eq. 5 starts each over +-180 deg, minima compared by COM and attachment points; 10 MuJoCo releases per set from random poses within 45 deg."
+    reason: "Starts wider than the workspace look hard for other minima; comparing attachment points counts statically identical poses once."
+    keys: [uniqueness.n_length_sets, uniqueness.starts, uniqueness.start_angle_deg, uniqueness.releases, uniqueness.match_tol_m]
+    measured: "reports/uniqueness.md"
+  - id: shell_centre
+    paper: "eq. 6, Fig. 4"
+    question: "The centre (x_i0, y_i0, z_i0) and b of eq. 6."
+    decision: "The centre is the anchor a_i and b is |b_i|: the COM of a body hanging on one taut cable lies between L - |b| and L + |b| from the anchor."
+    reason: "The only reading in which eq. 6 describes the workspace of one cable."
+    keys: [workspace.shell_cable]
+    measured: "figures/fig04_cable_shell.png; reports/uniqueness.md (outer-shell lower bound)"
+  - id: helix
+    paper: "Sec. 2-1 eq. H, Sec. 8 item 1"
+    question: "t range, units, start point, speed and timing of the spiral."
+    decision: "Metres and radians; t from t_start to t_end; the spiral is shifted up by the offset so the EE stays within the 45 deg workspace; a quintic rest-to-rest time law over the duration, then a hold."
+    reason: "With Table 1 in mm the radius 0.05 t fits inside the anchors only for t < 2.6 rad; z = 0.05 t from the floor would tilt the EE past 45 deg near the start."
+    keys: [control.helix.coefficient, control.helix.t_start, control.helix.t_end, control.helix.offset, control.helix.duration, control.helix.time_law]
+    measured: "reports/tracking.md; figures/fig14_path_3d.png"
+  - id: pd_loop
+    paper: "Sec. 4, Sec. 8 items 11-12"
+    question: "The wiring of the PD loop, gain units, derivative, sample time, feedforward, and J vs J^T."
+    decision: "v = v_ff + kp e + kd de/dt (kp in 1/s, kd dimensionless, de/dt a backward difference), Ldot = J_pm(c_hat) v with the point-mass Jacobian at the estimated position (n x 3, rows e_i), integrated by Euler and commanded to the 6-DOF plant every control period."
+    reason: "The text feeds back the NN position and maps a Cartesian command through the point-mass Jacobian; 3.4 and 0.1 are the Persian decimals 3/4 and 0/1 (kd = 0 would not be PD)."
+    keys: [control.kp, control.kd, control.feedforward, control.rate, control.max_speed, control.max_length_rate]
+    measured: "reports/tracking.md (closed_loop_perfect is the controller's own limit)"
+  - id: ee_size
+    paper: "Sec. 2-1 (Fig. 3), Sec. 8 item 6"
+    question: "How the EE diameter (4 cm, 10 cm) enters the model, and which EE made the data."
+    decision: "The config robot is the small 4 cm EE; an EE of diameter d has attachments b_i d / reference_diameter on the same square, with the same mass and inertia; the dataset uses the config robot."
+    reason: "All b_i have z = 0, so the diameter can only change the attachment radius; mass and inertia are not given per EE."
+    keys: [ee_size.reference_diameter, ee_size.small, ee_size.large, ee_size.diameters]
+    measured: "reports/ee_size.md; figures/fig03_ee_size.png"
+  - id: percent_errors
+    paper: "Sec. 6, Sec. 8 item 9"
+    question: "What 0.4 % and 4 % are percentages of; MAE vs RMSE."
+    decision: "Network errors: MAE as % of each output's extent in the kept dataset; tracking error: % of the diagonal of the kept dataset's position box. MAE is the headline (the text), RMSE is in Fig. 11 (the caption)."
+    reason: "The paper does not say; the workspace the model was trained on is the natural reference."
+    measured: "reports/nn_errors.md; reports/tracking.md"
+  - id: emulated_experiment
+    paper: "Sec. 5, Sec. 8 item 13"
+    question: "The hardware experiment (encoder resolution, reference lengths, results): no number is given and the hardware is not here."
+    decision: "Not reproducible here. Stand-in, labelled emulated everywhere: a plant with elastic cables, massive cables (chains of capsules on ball joints), anchor position errors, encoder quantisation and actuator lag, each set in config; each imperfection's cost measured alone and together."
+    reason: "It is the closest honest test of how the FK model copes with a robot it was not trained on."
+    keys: [emulated.imperfections.cable_axial_stiffness, emulated.imperfections.cable_density, emulated.imperfections.anchor_error, emulated.imperfections.encoder_resolution, emulated.imperfections.actuator_lag]
+    measured: "reports/emulated_experiment.md; figures/fig15_sim_vs_emulated.png, fig16_emulated_tracking_errors.png"
+  - id: external_forces
+    paper: "English abstract, Sec. 8 item 14"
+    question: "The abstract claims external forces are taken into account; none but gravity is specified."
+    decision: "Gravity is the only external force."
+    reason: "No other force is given anywhere in the paper."
+    keys: [robot.gravity]
+    measured: "-"
