@@ -1,0 +1,59 @@
+"""The ``cablefk`` command line: answer an FK query from a shell.
+
+    cablefk fk results/fk_model.json 0.39 0.40 0.41 0.40
+
+prints the pose of the end-effector for the given cable lengths (m): x, y, z in mm and
+alpha, beta, gamma in deg (``--si`` for m and rad, ``--json`` for a JSON object in SI units).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Sequence
+
+import numpy as np
+
+from cablefk.fk import DISPLAY, OUTPUTS, UNITS, FKModel
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="cablefk", description=__doc__.split("\n")[0])
+    sub = parser.add_subparsers(dest="command", required=True)
+    fk = sub.add_parser("fk", help="pose of the end-effector for given cable lengths")
+    fk.add_argument("model", help="FK model file (JSON), e.g. results/fk_model.json")
+    fk.add_argument("lengths", nargs="+", type=float, help="cable lengths in m, in cable order")
+    fmt = fk.add_mutually_exclusive_group()
+    fmt.add_argument("--si", action="store_true", help="print m and rad instead of mm and deg")
+    fmt.add_argument("--json", action="store_true", help="print a JSON object (m, rad)")
+    return parser
+
+
+def format_pose(pose: Sequence[float], si: bool = False) -> str:
+    """One line per coordinate, ``name = value unit`` (mm/deg, or m/rad with ``si``)."""
+    lines = []
+    for name, value, unit in zip(OUTPUTS, pose, UNITS, strict=True):
+        shown, factor = (unit, 1.0) if si else DISPLAY[name]
+        lines.append(f"{name:<5} = {value * factor:12.6f} {shown}")
+    return "\n".join(lines)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``cablefk`` console script; returns the exit status."""
+    args = _parser().parse_args(argv)
+    try:
+        model = FKModel.load(args.model)
+        pose = model.predict(np.array(args.lengths, dtype=float))
+    except (ValueError, OSError) as exc:
+        print(f"cablefk fk: error: {exc}", file=sys.stderr)
+        return 2
+    if args.json:
+        print(json.dumps(dict(zip(OUTPUTS, map(float, pose), strict=True))))
+    else:
+        print(format_pose(pose, si=args.si))
+    return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,66 @@
+"""The ``cablefk fk`` command line."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from cablefk.cli import format_pose, main
+from cablefk.fk import FKModel
+
+from .test_fk import synthetic_dataset
+
+
+@pytest.fixture(scope="module")
+def model_file(tmp_path_factory) -> tuple[Path, FKModel, np.ndarray]:
+    robot, L, pose = synthetic_dataset(600)
+    model = FKModel(3, "trilateration", robot).fit(L, pose)
+    path = tmp_path_factory.mktemp("cli") / "fk_model.json"
+    model.save(path)
+    return path, model, L[7]
+
+
+def test_prints_the_pose_in_mm_and_deg(model_file, capsys):
+    path, model, lengths = model_file
+    assert main(["fk", str(path), *map(str, lengths)]) == 0
+    lines = capsys.readouterr().out.strip().splitlines()
+    expect = model.predict(lengths)
+    assert [ln.split()[0] for ln in lines] == ["x", "y", "z", "alpha", "beta", "gamma"]
+    assert [ln.split()[-1] for ln in lines] == ["mm"] * 3 + ["deg"] * 3
+    values = [float(ln.split()[2]) for ln in lines]
+    np.testing.assert_allclose(values[:3], expect[:3] * 1e3, atol=1e-6)
+    np.testing.assert_allclose(values[3:], np.rad2deg(expect[3:]), atol=1e-6)
+
+
+def test_json_output_is_si(model_file, capsys):
+    path, model, lengths = model_file
+    assert main(["fk", str(path), *map(str, lengths), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    np.testing.assert_allclose(list(out.values()), model.predict(lengths), rtol=1e-15)
+
+
+def test_errors_exit_2_with_a_message(model_file, capsys, tmp_path):
+    path, _, lengths = model_file
+    assert main(["fk", str(path), *map(str, lengths[:3])]) == 2
+    assert "expected cable lengths" in capsys.readouterr().err
+    assert main(["fk", str(tmp_path / "none.json"), "0.3", "0.3", "0.3", "0.3"]) == 2
+    assert "no FK model file" in capsys.readouterr().err
+
+
+def test_format_pose_si():
+    text = format_pose([0.001, 0, 0, np.pi, 0, 0], si=True)
+    assert "0.001000 m" in text and "3.141593 rad" in text
+
+
+def test_console_script_runs(model_file):
+    path, model, lengths = model_file
+    exe = Path(sys.executable).with_name("cablefk")
+    proc = subprocess.run([str(exe), "fk", str(path), *map(str, lengths)], capture_output=True,
+                          text=True, timeout=60)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.splitlines()[0].endswith("mm")
