@@ -293,7 +293,7 @@ rule performance_control:
         log="results/tracking_closed_loop_fk.parquet",
         dataset="results/dataset.parquet",
     output:
-        csv="reports/performance_control.csv",
+        csv=report("reports/performance_control.csv", caption="../report/performance_control.rst", category="Performance"),
         md="reports/performance_control.md",
     params:
         robot=config["robot"],

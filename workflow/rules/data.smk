@@ -79,7 +79,7 @@ rule dataset_summary:
     input:
         dataset="results/dataset.parquet",
     output:
-        csv="reports/dataset_summary.csv",
+        csv=report("reports/dataset_summary.csv", caption="../report/dataset_summary.rst", category="Simulation"),
         md="reports/dataset_summary.md",
     params:
         robot=config["robot"],
@@ -101,7 +101,7 @@ rule fig02_simulation_model:
     input:
         model="results/model.xml",
     output:
-        "figures/fig02_simulation_model.png",
+        report("figures/fig02_simulation_model.png", caption="../report/fig02_simulation_model.rst", category="Simulation"),
     params:
         robot=config["robot"],
         sim=SIM_SETTLE,
@@ -120,7 +120,7 @@ rule fig02_simulation_model:
 
 rule fig06_settling:
     output:
-        "figures/fig06_settling.png",
+        report("figures/fig06_settling.png", caption="../report/fig06_settling.rst", category="Simulation"),
     params:
         robot=config["robot"],
         sim=SIM_SETTLE,
@@ -142,7 +142,7 @@ rule fig06_settling:
 # the run do not disturb the ratios; the timing itself uses one core.
 rule performance_settle:
     output:
-        csv="reports/performance_settle.csv",
+        csv=report("reports/performance_settle.csv", caption="../report/performance_settle.rst", category="Performance"),
         md="reports/performance_settle.md",
     params:
         robot=config["robot"],

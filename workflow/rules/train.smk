@@ -38,6 +38,8 @@ rule train_fk:
         runtime=20,
     benchmark:
         bench("train_fk")
+    log:
+        "results/logs/train_fk.log",
     script:
         "../scripts/train_fk.py"
 
@@ -48,7 +50,7 @@ rule nn_errors:
         published=repo_path("reports/published.csv"),
         **FK_MODELS,
     output:
-        csv="reports/nn_errors.csv",
+        csv=report("reports/nn_errors.csv", caption="../report/nn_errors.rst", category="LoLiMoT"),
         md="reports/nn_errors.md",
     params:
         angle_limit_deg=config["angle_limit_deg"],
@@ -59,6 +61,8 @@ rule nn_errors:
         runtime=5,
     benchmark:
         bench("nn_errors")
+    log:
+        "results/logs/nn_errors.log",
     script:
         "../scripts/nn_errors.py"
 
@@ -68,7 +72,7 @@ rule fig07_lolimot_structure:
         dataset="results/dataset.parquet",
         model="results/fk_model_paper.json",
     output:
-        "figures/fig07_lolimot_structure.png",
+        report("figures/fig07_lolimot_structure.png", caption="../report/fig07_lolimot_structure.rst", category="LoLiMoT"),
     params:
         angle_limit_deg=config["angle_limit_deg"],
     threads: 1
@@ -77,6 +81,8 @@ rule fig07_lolimot_structure:
         runtime=5,
     benchmark:
         bench("fig07_lolimot_structure")
+    log:
+        "results/logs/fig07_lolimot_structure.log",
     script:
         "../scripts/fig07_lolimot_structure.py"
 
@@ -87,7 +93,7 @@ rule fig09_train_errors:
         paper="results/fk_model_paper.json",
         improved="results/fk_models/improved.json",
     output:
-        "figures/fig09_train_errors.png",
+        report("figures/fig09_train_errors.png", caption="../report/fig09_train_errors.rst", category="LoLiMoT"),
     params:
         angle_limit_deg=config["angle_limit_deg"],
     threads: 1
@@ -96,6 +102,8 @@ rule fig09_train_errors:
         runtime=5,
     benchmark:
         bench("fig09_train_errors")
+    log:
+        "results/logs/fig09_train_errors.log",
     script:
         "../scripts/fig09_train_errors.py"
 
@@ -106,7 +114,7 @@ rule fig10_test_errors:
         paper="results/fk_model_paper.json",
         improved="results/fk_models/improved.json",
     output:
-        "figures/fig10_test_errors.png",
+        report("figures/fig10_test_errors.png", caption="../report/fig10_test_errors.rst", category="LoLiMoT"),
     params:
         angle_limit_deg=config["angle_limit_deg"],
     threads: 1
@@ -115,6 +123,8 @@ rule fig10_test_errors:
         runtime=5,
     benchmark:
         bench("fig10_test_errors")
+    log:
+        "results/logs/fig10_test_errors.log",
     script:
         "../scripts/fig10_test_errors.py"
 
@@ -126,7 +136,7 @@ rule fig11_rmse_vs_neurons:
         improved_full="results/fk_models/improved_full.json",
         summary="results/fk_training.json",
     output:
-        "figures/fig11_rmse_vs_neurons.png",
+        report("figures/fig11_rmse_vs_neurons.png", caption="../report/fig11_rmse_vs_neurons.rst", category="LoLiMoT"),
     params:
         lolimot=config["lolimot"],
         angle_limit_deg=config["angle_limit_deg"],
@@ -136,6 +146,8 @@ rule fig11_rmse_vs_neurons:
         runtime=5,
     benchmark:
         bench("fig11_rmse_vs_neurons")
+    log:
+        "results/logs/fig11_rmse_vs_neurons.log",
     script:
         "../scripts/fig11_rmse_vs_neurons.py"
 
@@ -146,7 +158,7 @@ rule baselines:
         timing="results/performance_train_fk.json",
         **FK_MODELS,
     output:
-        csv="reports/baselines.csv",
+        csv=report("reports/baselines.csv", caption="../report/baselines.rst", category="LoLiMoT"),
         md="reports/baselines.md",
     params:
         robot=config["robot"],
@@ -161,6 +173,8 @@ rule baselines:
         runtime=30,
     benchmark:
         bench("baselines")
+    log:
+        "results/logs/baselines.log",
     script:
         "../scripts/baselines.py"
 
@@ -185,6 +199,8 @@ rule offmanifold_samples:
         runtime=30,
     benchmark:
         bench("offmanifold_samples_{part}")
+    log:
+        "results/logs/offmanifold_samples_{part}.log",
     script:
         "../scripts/offmanifold_samples.py"
 
@@ -195,7 +211,7 @@ rule offmanifold:
         dataset="results/dataset.parquet",
         **FK_MODELS,
     output:
-        csv="reports/offmanifold.csv",
+        csv=report("reports/offmanifold.csv", caption="../report/offmanifold.rst", category="LoLiMoT"),
         md="reports/offmanifold.md",
     params:
         offmanifold=config["offmanifold"],
@@ -206,6 +222,8 @@ rule offmanifold:
         runtime=5,
     benchmark:
         bench("offmanifold")
+    log:
+        "results/logs/offmanifold.log",
     script:
         "../scripts/offmanifold.py"
 
@@ -217,7 +235,7 @@ rule performance_lolimot:
         controller="results/fk_model.json",
         **FK_MODELS,
     output:
-        "reports/performance_lolimot.csv",
+        report("reports/performance_lolimot.csv", caption="../report/performance_lolimot.rst", category="Performance"),
         "reports/performance_lolimot.md",
     params:
         robot=config["robot"],
@@ -230,6 +248,8 @@ rule performance_lolimot:
         runtime=10,
     benchmark:
         bench("performance_lolimot")
+    log:
+        "results/logs/performance_lolimot.log",
     script:
         "../scripts/performance_lolimot.py"
 

@@ -6,7 +6,7 @@ rule validation_equilibrium:
     input:
         dataset="results/dataset.parquet",
     output:
-        csv="reports/validation_equilibrium.csv",
+        csv=report("reports/validation_equilibrium.csv", caption="../report/validation_equilibrium.rst", category="Statics"),
         md="reports/validation_equilibrium.md",
         samples="results/validation_equilibrium.parquet",
     params:
@@ -31,7 +31,7 @@ rule uniqueness:
     input:
         dataset="results/dataset.parquet",
     output:
-        csv="reports/uniqueness.csv",
+        csv=report("reports/uniqueness.csv", caption="../report/uniqueness.rst", category="Statics"),
         md="reports/uniqueness.md",
         sets="results/uniqueness_sets.parquet",
     params:
@@ -57,7 +57,7 @@ rule fig04_cable_shell:
     input:
         dataset="results/dataset.parquet",
     output:
-        "figures/fig04_cable_shell.png",
+        report("figures/fig04_cable_shell.png", caption="../report/fig04_cable_shell.rst", category="Statics"),
     params:
         robot=config["robot"],
         workspace=config["workspace"],
@@ -78,7 +78,7 @@ rule fig05_workspace_intersection:
     input:
         dataset="results/dataset.parquet",
     output:
-        "figures/fig05_workspace_intersection.png",
+        report("figures/fig05_workspace_intersection.png", caption="../report/fig05_workspace_intersection.rst", category="Statics"),
     params:
         robot=config["robot"],
         statics=config["statics"],
@@ -101,7 +101,7 @@ rule performance_fk_methods:
         dataset="results/dataset.parquet",
         fk_model="results/fk_model.json",
     output:
-        csv="reports/performance_fk_methods.csv",
+        csv=report("reports/performance_fk_methods.csv", caption="../report/performance_fk_methods.rst", category="Performance"),
         md="reports/performance_fk_methods.md",
     params:
         robot=config["robot"],

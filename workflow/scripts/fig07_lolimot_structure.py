@@ -11,67 +11,74 @@ from matplotlib.patches import Rectangle
 
 from cablefk import plots
 from cablefk.fk import FKModel, dataset_arrays
-from cablefk.io import save_figure
+from cablefk.io import rule_log, save_figure
 
 OUTPUT = 2  # z
 
 sm = snakemake  # noqa: F821
-model = FKModel.load(sm.input.model)
-reg = model.models[OUTPUT]
-L, _ = dataset_arrays(pd.read_parquet(sm.input.dataset), "train",
-                      np.deg2rad(sm.params.angle_limit_deg))
-loc = reg.local_models()
-n_in = L.shape[1]
-counts = np.bincount(reg.splits_[:, 1], minlength=n_in) if len(reg.splits_) else np.zeros(n_in)
-dims = sorted(np.argsort(-counts, kind="stable")[:2].tolist())
-anchor = L[np.argmin(np.linalg.norm(L - np.median(L, axis=0), axis=1))]
 
-grid = [np.linspace(L[:, d].min(), L[:, d].max(), 201) for d in dims]
-G0, G1 = np.meshgrid(*grid)
-Xs = np.tile(anchor, (G0.size, 1))
-Xs[:, dims[0]], Xs[:, dims[1]] = G0.ravel(), G1.ravel()
-with np.errstate(invalid="ignore"):
-    zsc = np.where(np.isfinite(loc["sigma"]), (Xs[:, None, :] - loc["centre"]) / loc["sigma"], 0)
-logmu = -0.5 * np.sum(zsc**2, axis=2)
-phi = np.exp(logmu - logmu.max(axis=1, keepdims=True))
-phi /= phi.sum(axis=1, keepdims=True)  # eq. 10 on the slice, (grid, M)
 
-fig, axes = plots.figure(1, 3, figsize=(11, 3.7))
-mm = 1e3
-ax = axes[0]
-ax.scatter(L[:, dims[0]] * mm, L[:, dims[1]] * mm, s=1, c="0.8", rasterized=True,
-           label="training lengths")
-others = [d for d in range(n_in) if d not in dims]
-for i in range(len(loc["lo"])):
-    on_slice = all(loc["lo"][i, d] <= anchor[d] <= loc["hi"][i, d] for d in others)
-    lo, hi = loc["lo"][i, dims] * mm, loc["hi"][i, dims] * mm
-    ax.add_patch(Rectangle(lo, *(hi - lo), fill=False, lw=1.2 if on_slice else 0.5,
-                           ec="C3" if on_slice else "0.4", ls="-" if on_slice else ":"))
-ax.plot(anchor[dims[0]] * mm, anchor[dims[1]] * mm, "k+", ms=10, label="slice point")
-ax.set(xlabel=f"$l_{dims[0] + 1}$ (mm)", ylabel=f"$l_{dims[1] + 1}$ (mm)",
-       title=f"(a) {len(loc['lo'])} rectangles of output z (red: cut by the slice)")
-ax.legend(loc="lower left", fontsize=7)
+def main() -> None:
+    model = FKModel.load(sm.input.model)
+    reg = model.models[OUTPUT]
+    L, _ = dataset_arrays(pd.read_parquet(sm.input.dataset), "train",
+                          np.deg2rad(sm.params.angle_limit_deg))
+    loc = reg.local_models()
+    n_in = L.shape[1]
+    counts = np.bincount(reg.splits_[:, 1], minlength=n_in) if len(reg.splits_) else np.zeros(n_in)
+    dims = sorted(np.argsort(-counts, kind="stable")[:2].tolist())
+    anchor = L[np.argmin(np.linalg.norm(L - np.median(L, axis=0), axis=1))]
 
-ax = axes[1]
-winner = phi.argmax(axis=1).reshape(G0.shape)
-ax.pcolormesh(G0 * mm, G1 * mm, winner, cmap="tab20", shading="auto", alpha=0.5)
-for i in range(phi.shape[1]):
-    ax.contour(G0 * mm, G1 * mm, phi[:, i].reshape(G0.shape), levels=[0.5], colors="k",
-               linewidths=0.6)
-ax.set(xlabel=f"$l_{dims[0] + 1}$ (mm)", ylabel=f"$l_{dims[1] + 1}$ (mm)",
-       title="(b) dominant validity, contours $\\Phi_i = 0.5$")
+    grid = [np.linspace(L[:, d].min(), L[:, d].max(), 201) for d in dims]
+    G0, G1 = np.meshgrid(*grid)
+    Xs = np.tile(anchor, (G0.size, 1))
+    Xs[:, dims[0]], Xs[:, dims[1]] = G0.ravel(), G1.ravel()
+    with np.errstate(invalid="ignore"):
+        zsc = np.where(np.isfinite(loc["sigma"]),
+                       (Xs[:, None, :] - loc["centre"]) / loc["sigma"], 0)
+    logmu = -0.5 * np.sum(zsc**2, axis=2)
+    phi = np.exp(logmu - logmu.max(axis=1, keepdims=True))
+    phi /= phi.sum(axis=1, keepdims=True)  # eq. 10 on the slice, (grid, M)
 
-ax = axes[2]
-mid = G0.shape[0] // 2
-row = np.abs(grid[1] - anchor[dims[1]]).argmin()
-cut = phi.reshape(*G0.shape, -1)[row]
-for i in range(cut.shape[1]):
-    if cut[:, i].max() > 0.05:
-        ax.plot(grid[0] * mm, cut[:, i], lw=1)
-ax.set(xlabel=f"$l_{dims[0] + 1}$ (mm)", ylabel="$\\Phi_i$", ylim=(0, 1.05),
-       title=f"(c) validity functions along $l_{dims[0] + 1}$")
-fig.suptitle(f"LoLiMoT structure, output z, paper model ({reg.n_neurons_} neurons, "
-             f"k_sigma = {reg.k_sigma:g}); other lengths fixed at the slice point", fontsize=9)
-fig.tight_layout()
-save_figure(fig, str(sm.output[0]))
-plots.close(fig)
+    fig, axes = plots.figure(1, 3, figsize=(11, 3.7))
+    mm = 1e3
+    ax = axes[0]
+    ax.scatter(L[:, dims[0]] * mm, L[:, dims[1]] * mm, s=1, c="0.8", rasterized=True,
+               label="training lengths")
+    others = [d for d in range(n_in) if d not in dims]
+    for i in range(len(loc["lo"])):
+        on_slice = all(loc["lo"][i, d] <= anchor[d] <= loc["hi"][i, d] for d in others)
+        lo, hi = loc["lo"][i, dims] * mm, loc["hi"][i, dims] * mm
+        ax.add_patch(Rectangle(lo, *(hi - lo), fill=False, lw=1.2 if on_slice else 0.5,
+                               ec="C3" if on_slice else "0.4", ls="-" if on_slice else ":"))
+    ax.plot(anchor[dims[0]] * mm, anchor[dims[1]] * mm, "k+", ms=10, label="slice point")
+    ax.set(xlabel=f"$l_{dims[0] + 1}$ (mm)", ylabel=f"$l_{dims[1] + 1}$ (mm)",
+           title=f"(a) {len(loc['lo'])} rectangles of output z (red: cut by the slice)")
+    ax.legend(loc="lower left", fontsize=7)
+
+    ax = axes[1]
+    winner = phi.argmax(axis=1).reshape(G0.shape)
+    ax.pcolormesh(G0 * mm, G1 * mm, winner, cmap="tab20", shading="auto", alpha=0.5)
+    for i in range(phi.shape[1]):
+        ax.contour(G0 * mm, G1 * mm, phi[:, i].reshape(G0.shape), levels=[0.5], colors="k",
+                   linewidths=0.6)
+    ax.set(xlabel=f"$l_{dims[0] + 1}$ (mm)", ylabel=f"$l_{dims[1] + 1}$ (mm)",
+           title="(b) dominant validity, contours $\\Phi_i = 0.5$")
+
+    ax = axes[2]
+    row = np.abs(grid[1] - anchor[dims[1]]).argmin()
+    cut = phi.reshape(*G0.shape, -1)[row]
+    for i in range(cut.shape[1]):
+        if cut[:, i].max() > 0.05:
+            ax.plot(grid[0] * mm, cut[:, i], lw=1)
+    ax.set(xlabel=f"$l_{dims[0] + 1}$ (mm)", ylabel="$\\Phi_i$", ylim=(0, 1.05),
+           title=f"(c) validity functions along $l_{dims[0] + 1}$")
+    fig.suptitle(f"LoLiMoT structure, output z, paper model ({reg.n_neurons_} neurons, "
+                 f"k_sigma = {reg.k_sigma:g}); other lengths fixed at the slice point", fontsize=9)
+    fig.tight_layout()
+    save_figure(fig, str(sm.output[0]))
+    plots.close(fig)
+
+
+with rule_log(sm):
+    main()

@@ -9,34 +9,41 @@ import numpy as np
 import pandas as pd
 
 from cablefk.fk import OUTPUTS, dataset_arrays
-from cablefk.io import atomic_path
+from cablefk.io import atomic_path, rule_log
 from cablefk.robot import Robot
 from cablefk.sim import SimParams, settle_many
 
 STAGE = {"test": 52, "train": 53}  # separate random streams for the two parts
 
 sm = snakemake  # noqa: F821
-part = sm.wildcards.part
-robot = Robot.from_config(sm.params.robot)
-L, P = dataset_arrays(pd.read_parquet(sm.input.dataset), part)
-count = int(sm.params.n_samples)
-rng = np.random.default_rng(np.random.SeedSequence([sm.params.seed, STAGE[part]]))
-pick = np.sort(rng.choice(len(L), size=min(count, len(L)), replace=False))
-noise = rng.normal(0.0, float(sm.params.length_noise_m), size=(len(pick), L.shape[1]))
-perturbed = np.maximum(L[pick] + noise, 1e-4)  # a cable length stays positive
-res = settle_many(robot, perturbed, continuation=False,
-                  params=SimParams.from_config(sm.params.sim or None))
 
-df = pd.DataFrame(perturbed, columns=[f"l{i + 1}" for i in range(L.shape[1])])
-for j, o in enumerate(OUTPUTS):
-    df[o] = res.pose[:, j]
-    df[f"base_{o}"] = P[pick, j]
-for i in range(L.shape[1]):
-    df[f"base_l{i + 1}"] = L[pick, i]
-    df[f"tension{i + 1}"] = res.tension[:, i]
-df["n_taut"] = np.asarray(res.taut).sum(axis=1)
-df["converged"] = np.asarray(res.converged, dtype=bool)
-df["residual"] = np.asarray(res.residual, dtype=float)
-df["split"] = part
-with atomic_path(sm.output[0]) as tmp:
-    df.to_parquet(tmp, index=False)
+
+def main() -> None:
+    part = sm.wildcards.part
+    robot = Robot.from_config(sm.params.robot)
+    L, P = dataset_arrays(pd.read_parquet(sm.input.dataset), part)
+    count = int(sm.params.n_samples)
+    rng = np.random.default_rng(np.random.SeedSequence([sm.params.seed, STAGE[part]]))
+    pick = np.sort(rng.choice(len(L), size=min(count, len(L)), replace=False))
+    noise = rng.normal(0.0, float(sm.params.length_noise_m), size=(len(pick), L.shape[1]))
+    perturbed = np.maximum(L[pick] + noise, 1e-4)  # a cable length stays positive
+    res = settle_many(robot, perturbed, continuation=False,
+                      params=SimParams.from_config(sm.params.sim or None))
+
+    df = pd.DataFrame(perturbed, columns=[f"l{i + 1}" for i in range(L.shape[1])])
+    for j, o in enumerate(OUTPUTS):
+        df[o] = res.pose[:, j]
+        df[f"base_{o}"] = P[pick, j]
+    for i in range(L.shape[1]):
+        df[f"base_l{i + 1}"] = L[pick, i]
+        df[f"tension{i + 1}"] = res.tension[:, i]
+    df["n_taut"] = np.asarray(res.taut).sum(axis=1)
+    df["converged"] = np.asarray(res.converged, dtype=bool)
+    df["residual"] = np.asarray(res.residual, dtype=float)
+    df["split"] = part
+    with atomic_path(sm.output[0]) as tmp:
+        df.to_parquet(tmp, index=False)
+
+
+with rule_log(sm):
+    main()

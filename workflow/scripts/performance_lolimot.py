@@ -7,53 +7,60 @@ import pandas as pd
 
 from cablefk.baselines import time_batch, time_single_queries
 from cablefk.fk import FKModel, dataset_arrays
-from cablefk.io import write_table
+from cablefk.io import rule_log, write_table
 from cablefk.robot import Robot
 from cablefk.statics import StaticsParams, lowest_equilibrium
 
 EQ5_QUERIES = 5  # eq. 5 multi-start solves timed (each takes ~0.1 s)
 
 sm = snakemake  # noqa: F821
-robot = Robot.from_config(sm.params.robot)
-Lt, _ = dataset_arrays(pd.read_parquet(sm.input.dataset), "test")
-samples = Lt[: min(len(Lt), 1000)]
-timing = json.loads(open(sm.input.timing).read())
-params = StaticsParams.from_config(sm.params.statics)
-eq5 = [lowest_equilibrium(robot, samples[i % len(samples)], seed=i, params=params).seconds
-       for i in range(EQ5_QUERIES)]
-eq5_us = float(np.median(eq5) * 1e6)
+
+
+def main() -> None:
+    robot = Robot.from_config(sm.params.robot)
+    Lt, _ = dataset_arrays(pd.read_parquet(sm.input.dataset), "test")
+    samples = Lt[: min(len(Lt), 1000)]
+    timing = json.loads(open(sm.input.timing).read())
+    params = StaticsParams.from_config(sm.params.statics)
+    eq5 = [lowest_equilibrium(robot, samples[i % len(samples)], seed=i, params=params).seconds
+           for i in range(EQ5_QUERIES)]
+    eq5_us = float(np.median(eq5) * 1e6)
 
 
 
-def fit_seconds(seconds: dict, name: str) -> float:
-    """Fit wall time of a model; the improved one sums its k_sigma grid."""
-    if name == "improved":
-        return float(sum(v for k, v in seconds.items() if k.startswith("improved_k")))
-    return float(seconds.get(name, float("nan")))
+    def fit_seconds(seconds: dict, name: str) -> float:
+        """Fit wall time of a model; the improved one sums its k_sigma grid."""
+        if name == "improved":
+            return float(sum(v for k, v in seconds.items() if k.startswith("improved_k")))
+        return float(seconds.get(name, float("nan")))
 
 
-rows = []
-for name in ("paper", "validation", "improved", "controller"):
-    model = FKModel.load(getattr(sm.input, name))
-    single = time_single_queries(model.predict, samples, sm.params.baselines["timing_repeats"])
-    fit_s = fit_seconds(timing["fit_seconds"], name)
-    rows.append({"model": name if name != "controller" else f"controller ({model.label})",
-                 "features": model.features, "neurons_total": sum(model.neurons.values()),
-                 "single_query_us": single, "batch_per_s": time_batch(model.predict, samples),
-                 "train_s": fit_s, "eq5_query_us": eq5_us, "speedup_ratio": eq5_us / single})
-table = pd.DataFrame(rows)
-grid_times = ", ".join(f"{k.removeprefix('improved_')} {v:.1f} s"
-                       for k, v in timing["fit_seconds"].items() if k.startswith("improved_k"))
-notes = f"""
-Measured in one run on this machine (2 shared cores; timings are noisy, ratios are the point).
-`single_query_us`: median of {sm.params.baselines['timing_repeats']} one-sample
-`FKModel.predict` calls (all 6 outputs, in-process). `batch_per_s`: samples per second of one
-batched call on >= 200,000 rows. `train_s`: wall time to fit all 6 outputs on
-{timing['n_train']} training samples (validation: grown to the maximum neuron count on the fit
-part; improved: the same for every k_sigma of its grid, summed; paper: the paper's counts on
-the whole split), one thread. Per grid point of the improved model:
-{grid_times}. `eq5_query_us`:
-median of {EQ5_QUERIES} eq. 5 multi-start SLSQP solves ({params.starts} starts) in the same run;
-`speedup_ratio` = eq5_query_us / single_query_us.
-"""
-write_table(table, sm.output[0], title="LoLiMoT timing", notes=notes, md_path=sm.output[1])
+    rows = []
+    for name in ("paper", "validation", "improved", "controller"):
+        model = FKModel.load(getattr(sm.input, name))
+        single = time_single_queries(model.predict, samples, sm.params.baselines["timing_repeats"])
+        fit_s = fit_seconds(timing["fit_seconds"], name)
+        rows.append({"model": name if name != "controller" else f"controller ({model.label})",
+                     "features": model.features, "neurons_total": sum(model.neurons.values()),
+                     "single_query_us": single, "batch_per_s": time_batch(model.predict, samples),
+                     "train_s": fit_s, "eq5_query_us": eq5_us, "speedup_ratio": eq5_us / single})
+    table = pd.DataFrame(rows)
+    grid_times = ", ".join(f"{k.removeprefix('improved_')} {v:.1f} s"
+                           for k, v in timing["fit_seconds"].items() if k.startswith("improved_k"))
+    notes = f"""
+    Measured in one run on this machine (2 shared cores; timings are noisy, ratios are the point).
+    `single_query_us`: median of {sm.params.baselines['timing_repeats']} one-sample
+    `FKModel.predict` calls (all 6 outputs, in-process). `batch_per_s`: samples per second of one
+    batched call on >= 200,000 rows. `train_s`: wall time to fit all 6 outputs on
+    {timing['n_train']} training samples (validation: grown to the maximum neuron count on the fit
+    part; improved: the same for every k_sigma of its grid, summed; paper: the paper's counts on
+    the whole split), one thread. Per grid point of the improved model:
+    {grid_times}. `eq5_query_us`:
+    median of {EQ5_QUERIES} eq. 5 multi-start SLSQP solves ({params.starts} starts) in the same run;
+    `speedup_ratio` = eq5_query_us / single_query_us.
+    """
+    write_table(table, sm.output[0], title="LoLiMoT timing", notes=notes, md_path=sm.output[1])
+
+
+with rule_log(sm):
+    main()

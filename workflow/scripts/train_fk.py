@@ -4,31 +4,38 @@ import numpy as np
 import pandas as pd
 
 from cablefk.fk import OUTPUTS, dataset_arrays, train_models
-from cablefk.io import write_json
+from cablefk.io import rule_log, write_json
 from cablefk.robot import Robot
 
 #: Stage id of this rule's random draws (validation split), see docs/CONTRIBUTING.md.
 STAGE = 5
 
 sm = snakemake  # noqa: F821
-robot = Robot.from_config(sm.params.robot)
-limit = np.deg2rad(sm.params.angle_limit_deg)
-L, poses = dataset_arrays(pd.read_parquet(sm.input.dataset), "train", limit)
-# Off-manifold samples (offmanifold.train_augment) go to the improved model only.
-extra = (dataset_arrays(pd.read_parquet(sm.input.augment), None, limit)
-         if sm.params.train_augment else None)
-rng = np.random.default_rng(np.random.SeedSequence([sm.params.seed, STAGE]))
-out = train_models(L, poses, robot, sm.params.lolimot, rng, extra=extra)
 
-out[out["controller"]].save(sm.output.controller)
-for name in ("paper", "validation", "improved", "validation_full", "improved_full"):
-    out[name].save(getattr(sm.output, name))
-write_json({
-    "controller": out["controller"],
-    "position_val_rmse_m": out["position_val_rmse"],
-    "neurons": {name: out[name].neurons for name in ("paper", "validation", "improved")},
-    "n_train": int(len(L)), "n_augment": out["n_extra"],
-    "n_fit": out["n_fit"], "n_val": out["n_val"], "outputs": list(OUTPUTS),
-}, sm.output.summary)
-write_json({"fit_seconds": out["seconds"], "n_train": int(len(L)), "n_augment": out["n_extra"],
-            "max_neurons": int(sm.params.lolimot["max_neurons"])}, sm.output.timing)
+
+def main() -> None:
+    robot = Robot.from_config(sm.params.robot)
+    limit = np.deg2rad(sm.params.angle_limit_deg)
+    L, poses = dataset_arrays(pd.read_parquet(sm.input.dataset), "train", limit)
+    # Off-manifold samples (offmanifold.train_augment) go to the improved model only.
+    extra = (dataset_arrays(pd.read_parquet(sm.input.augment), None, limit)
+             if sm.params.train_augment else None)
+    rng = np.random.default_rng(np.random.SeedSequence([sm.params.seed, STAGE]))
+    out = train_models(L, poses, robot, sm.params.lolimot, rng, extra=extra)
+
+    out[out["controller"]].save(sm.output.controller)
+    for name in ("paper", "validation", "improved", "validation_full", "improved_full"):
+        out[name].save(getattr(sm.output, name))
+    write_json({
+        "controller": out["controller"],
+        "position_val_rmse_m": out["position_val_rmse"],
+        "neurons": {name: out[name].neurons for name in ("paper", "validation", "improved")},
+        "n_train": int(len(L)), "n_augment": out["n_extra"],
+        "n_fit": out["n_fit"], "n_val": out["n_val"], "outputs": list(OUTPUTS),
+    }, sm.output.summary)
+    write_json({"fit_seconds": out["seconds"], "n_train": int(len(L)), "n_augment": out["n_extra"],
+                "max_neurons": int(sm.params.lolimot["max_neurons"])}, sm.output.timing)
+
+
+with rule_log(sm):
+    main()
