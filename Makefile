@@ -23,9 +23,9 @@ $(STAMP): pyproject.toml requirements.lock
 # headline table is then refreshed from reports/headline.md, and the HTML report built
 # (reports/report.html, git-ignored: it bundles the committed figures, ~8 MB).
 reproduce: $(STAMP)
-	@full=1; [ -d results ] && full=0; started=$$($(BIN)/python -c 'import time; print(time.time())'); \
+	@full=1; force=--forceall; [ -d results ] && full=0 && force=; started=$$($(BIN)/python -c 'import time; print(time.time())'); \
 	prev=$$(mktemp); cp reports/provenance.json $$prev 2>/dev/null || true; \
-	$(BIN)/snakemake --cores $(CORES) --configfile config.yaml && \
+	$(BIN)/snakemake --cores $(CORES) --configfile config.yaml $$force && \
 	$(BIN)/python -m cablefk.provenance stamp reports/provenance.json --started $$started --full $$full --previous $$prev && \
 	$(BIN)/python -m cablefk.readme README.md headline=reports/headline.md && \
 	$(BIN)/snakemake --cores 1 --configfile config.yaml --report reports/report.html; \
