@@ -18,16 +18,21 @@ def test_repo_config_is_valid():
     assert Robot.from_config(cfg["robot"]).n_cables == 4
 
 
+def deep_merge(base: dict, over: dict) -> dict:
+    """``over`` merged into ``base`` key by key, as Snakemake merges --configfile files."""
+    out = dict(base)
+    for key, value in over.items():
+        if isinstance(value, dict) and isinstance(out.get(key), dict):
+            out[key] = deep_merge(out[key], value)
+        else:
+            out[key] = value
+    return out
+
+
 def test_smoke_config_merged_over_repo_config_is_valid():
-    merged = load_repo_config()
     with open(REPO / "tests" / "smoke_config.yaml") as fh:
         smoke = yaml.safe_load(fh) or {}
-    for key, value in smoke.items():
-        if isinstance(value, dict) and isinstance(merged.get(key), dict):
-            merged[key] = {**merged[key], **value}
-        else:
-            merged[key] = value
-    config.validate(merged)
+    config.validate(deep_merge(load_repo_config(), smoke))
 
 
 def test_missing_robot_key_is_named():

@@ -26,6 +26,8 @@ SNAKEMAKE = str(Path(sys.executable).with_name("snakemake"))
 SMOKE = REPO / "tests" / "smoke_config.yaml"
 #: Columns that hold wall-clock measurements; everything else must be byte-stable.
 TIMING_COLUMN = re.compile(r"(_s|_ms|_us|_per_s|seconds|speedup|ratio|wall.*)$")
+#: Comparison rows whose value is a measured time (eq. 5 query time in control periods).
+TIMING_ROW = re.compile(r"^claim_optimisation_slow")
 #: Files that exist to record timings or the machine; compared for presence only.
 TIMING_FILE = re.compile(r"(performance|provenance|benchmarks|report\.html)")
 
@@ -60,7 +62,10 @@ def comparable_outputs(workdir: Path) -> dict[str, object]:
             continue
         if p.suffix == ".csv":
             df = pd.read_csv(p)
-            out[rel] = df.drop(columns=[c for c in df.columns if TIMING_COLUMN.search(str(c))])
+            df = df.drop(columns=[c for c in df.columns if TIMING_COLUMN.search(str(c))])
+            if "id" in df.columns:
+                df = df[~df["id"].astype(str).str.match(TIMING_ROW)].reset_index(drop=True)
+            out[rel] = df
         elif p.suffix in {".parquet", ".json", ".xml"}:
             out[rel] = hashlib.sha256(p.read_bytes()).hexdigest()
     return out

@@ -5,6 +5,8 @@ Library parts, each usable without the pipeline:
 - :mod:`cablefk.robot`   the robot as an immutable value (geometry, mass), IK, Jacobians
 - :mod:`cablefk.config`  loading and schema validation of ``config.yaml``
 - :mod:`cablefk.sim`     MuJoCo model and settling to static equilibrium
+- :mod:`cablefk.balls`   exact lowest point of an intersection of balls (the settling start)
+- :mod:`cablefk.kkt`     Newton refinement of eq. 5's KKT conditions, second-order test
 - :mod:`cablefk.sweeps`  layer-by-layer IK sweeps that make the dataset
 - :mod:`cablefk.statics` eq. 5 optimiser and convex (SOCP) equilibrium programs
 - :mod:`cablefk.lolimot` the LoLiMoT neuro-fuzzy regressor

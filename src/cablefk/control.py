@@ -34,8 +34,8 @@ import numpy as np
 import pandas as pd
 from numpy.typing import ArrayLike, NDArray
 
-from cablefk.helix import check_path
-from cablefk.robot import Robot, angles_from_rotation, rotation
+from cablefk.helix import Helix, check_path
+from cablefk.robot import Robot, angles_from_rotation
 
 FloatArray = NDArray[np.float64]
 
@@ -311,13 +311,13 @@ def plant_limits(cfg: Mapping[str, Any]) -> dict[str, float]:
 
 
 def pose_to_qpos(pose: ArrayLike) -> FloatArray:
-    """Free-joint ``qpos`` ``(7,)`` (position, quaternion w x y z) of a pose ``(6,)``."""
-    import mujoco
+    """Free-joint ``qpos`` ``(7,)`` (position, quaternion w x y z) of a pose ``(6,)``.
 
-    p = np.asarray(pose, dtype=float)
-    quat = np.zeros(4)
-    mujoco.mju_mat2Quat(quat, rotation(p[3:]).reshape(-1))
-    return np.r_[p[:3], quat]
+    The same as :func:`cablefk.sim.pose_to_qpos`; imported on use, like MuJoCo itself.
+    """
+    from cablefk import sim
+
+    return sim.pose_to_qpos(pose)
 
 
 class MujocoPlant:
@@ -355,6 +355,7 @@ class MujocoPlant:
         self.model = model if model is not None else sim.build_model(robot, self.sim_params)
         self.data = mujoco.MjData(self.model)
         self._mj = mujoco
+        self._sim = sim
         self._ee = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, "ee")
         if self._ee < 0:
             raise ValueError("model: no body named 'ee'")
@@ -382,7 +383,6 @@ class MujocoPlant:
         self._bad_qacc = int(mujoco.mjtWarning.mjWARN_BADQACC)
         self.n = robot.n_cables
         self._commanded = np.full(self.n, np.nan)
-        self._limit_type = int(mujoco.mjtConstraint.mjCNSTR_LIMIT_TENDON)
 
     @property
     def timestep(self) -> float:
@@ -408,7 +408,7 @@ class MujocoPlant:
         self._tension_at = math.nan
         self.data.qvel[:] = 0.0
         self.data.qacc_warmstart[:] = 0.0
-        self.data.qpos[self._qadr:self._qadr + 7] = pose_to_qpos(pose)
+        self.data.qpos[self._qadr:self._qadr + 7] = self._sim.pose_to_qpos(pose)
         self._mj.mj_forward(self.model, self.data)
 
     def reset(self, lengths: ArrayLike, settle_time: float = 0.0) -> None:
@@ -465,11 +465,7 @@ class MujocoPlant:
 
     def _tensions(self) -> FloatArray:
         """Tendon-limit constraint forces ``(n,)`` N (0 for a slack cable)."""
-        d = self.data
-        nefc = d.nefc
-        rows = d.efc_type[:nefc] == self._limit_type
-        return np.bincount(d.efc_id[:nefc][rows], weights=d.efc_force[:nefc][rows],
-                           minlength=self.n)[:self.n]
+        return self._sim.tendon_limit_forces(self.data, self.n)
 
     def overstretch(self) -> float:
         """Largest stretch of a cable beyond its commanded length, m (limited tendons)."""
@@ -505,6 +501,49 @@ class MujocoPlant:
                 "below what the geometry allows")
 
 
+@dataclasses.dataclass(frozen=True)
+class TrackingSetup:
+    """What every helix-tracking run of the pipeline is built from, read from the config once.
+
+    Attributes:
+        robot: the nominal robot (config section ``robot``).
+        helix: the desired path (``control.helix``).
+        params: the PD loop (``control``).
+        sim_params: :class:`cablefk.sim.SimParams` of the MuJoCo plant (``sim``).
+        limits: the plant's failure limits (:func:`plant_limits` of ``control``).
+        box_margin: widening of the FK model's training length box, m
+            (``control.training_box_margin``, see :func:`training_region`).
+    """
+
+    robot: Robot
+    helix: Helix
+    params: ControlParams
+    sim_params: Any
+    limits: dict[str, float]
+    box_margin: float
+
+    @classmethod
+    def from_config(cls, robot: Mapping[str, Any], control: Mapping[str, Any],
+                    sim: Mapping[str, Any] | None) -> TrackingSetup:
+        """Build from the config sections ``robot``, ``control`` and ``sim``."""
+        from cablefk.sim import SimParams
+
+        return cls(robot=Robot.from_config(robot), helix=Helix.from_config(control["helix"]),
+                   params=ControlParams.from_config(control),
+                   sim_params=SimParams.from_config(sim), limits=plant_limits(control),
+                   box_margin=float(control["training_box_margin"]))
+
+    def plant(self, robot: Robot | None = None) -> MujocoPlant:
+        """A :class:`MujocoPlant` of ``robot`` (default: the nominal one) with these settings."""
+        return MujocoPlant(self.robot if robot is None else robot, sim_params=self.sim_params,
+                           **self.limits)
+
+    def training_boxes(self, lengths: ArrayLike,
+                       positions: ArrayLike) -> tuple[FloatArray, FloatArray]:
+        """:func:`training_region` of the FK model's training data, with :attr:`box_margin`."""
+        return training_region(lengths, positions, self.box_margin)
+
+
 @dataclasses.dataclass
 class TrackingResult:
     """The log of one run and how it ended.
@@ -532,9 +571,7 @@ class TrackingResult:
     @property
     def errors(self) -> FloatArray:
         """Distance ``(m,)`` m between the true and the desired position at each tick."""
-        f = self.frame
-        d = f[["x", "y", "z"]].to_numpy() - f[["x_d", "y_d", "z_d"]].to_numpy()
-        return np.linalg.norm(d, axis=1)
+        return path_errors(self.frame)
 
     def summary(self, extent: float) -> dict[str, float]:
         """Max, RMS and final error (mm) and the max as % of ``extent`` (m)."""
@@ -577,9 +614,19 @@ class TrackingResult:
     @property
     def estimate_errors(self) -> FloatArray:
         """Distance ``(m,)`` m between the estimated and the true position at each tick."""
-        f = self.frame
-        d = f[["x_hat", "y_hat", "z_hat"]].to_numpy() - f[["x", "y", "z"]].to_numpy()
-        return np.linalg.norm(d, axis=1)
+        return _row_distances(self.frame, ["x_hat", "y_hat", "z_hat"], ["x", "y", "z"])
+
+
+def path_errors(frame: pd.DataFrame) -> FloatArray:
+    """Distance ``(m,)`` m between the true ``x, y, z`` and the desired ``x_d, y_d, z_d`` of
+    each row of a path log (a :class:`TrackingResult` frame or any table with those columns)."""
+    return _row_distances(frame, ["x", "y", "z"], ["x_d", "y_d", "z_d"])
+
+
+def _row_distances(frame: pd.DataFrame, a: list[str], b: list[str]) -> FloatArray:
+    """Euclidean distance ``(m,)`` between the points in columns ``a`` and ``b`` per row."""
+    d = frame[a].to_numpy() - frame[b].to_numpy()
+    return np.linalg.norm(d, axis=1)
 
 
 class _Log:

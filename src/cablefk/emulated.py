@@ -139,22 +139,20 @@ def true_robot(robot: Robot, imperfections: Imperfections) -> Robot:
     return robot.replace(anchors=robot.anchors + imperfections.anchor_offsets(robot.n_cables))
 
 
-def _fmt(values: ArrayLike) -> str:
-    return " ".join(repr(float(v)) for v in np.atleast_1d(np.asarray(values, dtype=float)))
-
-
 def _chain_xml(robot: Robot, imp: Imperfections, lengths: FloatArray, solref: str,
                solimp: str) -> tuple:
     """Chain bodies and connect constraints (MJCF elements) for every cable."""
+    from cablefk.sim import mjcf_numbers
+
     k, rad = imp.cable_segments, imp.cable_radius
     chains, connects = [], []
     for i, a in enumerate(robot.anchors):
         seg = float(lengths[i]) / k
-        parent = ET.Element("body", name=f"cable{i}_0", pos=_fmt(a))
+        parent = ET.Element("body", name=f"cable{i}_0", pos=mjcf_numbers(a))
         chains.append(parent)
         for j in range(k):
             body = parent if j == 0 else ET.SubElement(parent, "body", name=f"cable{i}_{j}",
-                                                       pos=_fmt([0, 0, -seg]))
+                                                       pos=mjcf_numbers([0, 0, -seg]))
             ET.SubElement(body, "joint", name=f"cable{i}_{j}_ball", type="ball",
                           damping=repr(imp.cable_joint_damping),
                           armature=repr(imp.cable_joint_armature))
@@ -164,11 +162,11 @@ def _chain_xml(robot: Robot, imp: Imperfections, lengths: FloatArray, solref: st
                 ET.SubElement(body, "joint", name=f"cable{i}_stretch", type="slide",
                               axis="0 0 -1",
                               stiffness=repr(imp.cable_axial_stiffness / float(lengths[i])))
-            ET.SubElement(body, "geom", type="capsule", fromto=_fmt([0, 0, 0, 0, 0, -seg]),
+            ET.SubElement(body, "geom", type="capsule", fromto=mjcf_numbers([0, 0, 0, 0, 0, -seg]),
                           size=repr(rad), mass=repr(imp.cable_density * seg),
                           contype="0", conaffinity="0", rgba=".1 .1 .1 1")
             parent = body
-        ET.SubElement(parent, "site", name=f"cable{i}_tip", pos=_fmt([0, 0, -seg]))
+        ET.SubElement(parent, "site", name=f"cable{i}_tip", pos=mjcf_numbers([0, 0, -seg]))
         connects.append(ET.Element("connect", site1=f"cable{i}_tip", site2=f"attach{i}",
                                    solref=solref, solimp=solimp))
     return chains, connects
@@ -196,7 +194,7 @@ def emulated_xml(robot: Robot, imp: Imperfections, sim_params: Any,
             spatial.attrib.pop("range", None)
         # The pin at the EE is as stiff as the sim's cables (same solref and solimp).
         solref = f"{sim_params.tendon_timeconst!r} {sim_params.tendon_dampratio!r}"
-        solimp = _fmt(sim_params.tendon_solimp)
+        solimp = sim.mjcf_numbers(sim_params.tendon_solimp)
         chains, connects = _chain_xml(robot, imp, lengths, solref, solimp)
         root.find("worldbody").extend(chains)
         equality = root.find("equality")
@@ -236,9 +234,7 @@ class EmulatedPlant(MujocoPlant):
         params = sim_params if sim_params is not None else sim.SimParams()
         if imp.cable_density > 0 or imp.cable_axial_stiffness > 0:
             if lengths is None:
-                extent = float(np.ptp(physical.anchors, axis=0).max()) or 1.0
-                start = physical.anchors.mean(axis=0) - [0, 0, 0.5 * extent]
-                lengths = physical.ik(np.r_[start, 0.0, 0.0, 0.0])
+                lengths = sim.initial_lengths(physical)
             model = mujoco.MjModel.from_xml_string(emulated_xml(physical, imp, params, lengths))
             model.dof_damping[3:6] = params.angular_damping
         else:

@@ -2,11 +2,17 @@
 
 from __future__ import annotations
 
+from collections.abc import Iterable
+from pathlib import Path
+from typing import Any, NamedTuple
+
 import matplotlib
 
 matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt  # noqa: E402
+
+from cablefk import io  # noqa: E402
 
 STYLE = {
     "figure.dpi": 150,
@@ -30,6 +36,78 @@ def figure(*args, **kwargs):
 def close(fig) -> None:
     """Release a figure's memory (rule scripts draw one figure each)."""
     plt.close(fig)
+
+
+def finish(fig, path: str | Path, title: str, fontsize: float = 10) -> None:
+    """Title ``fig``, lay it out tightly, save it (PNG, :func:`cablefk.io.save_figure`), close it.
+
+    The end of every rule script that draws one figure with a ``suptitle``.
+    """
+    fig.suptitle(title, fontsize=fontsize)
+    fig.tight_layout()
+    io.save_figure(fig, path)
+    close(fig)
+
+
+#: y label of a tracking-error axis: distance of the true from the desired position.
+ERROR_LABEL = "|c - p$_d$| (mm)"
+
+
+class ErrorRun(NamedTuple):
+    """One run drawn by :func:`tracking_error_panels`.
+
+    Attributes:
+        frame: path log with columns ``time`` (s), ``x, y, z`` (true) and ``x_d, y_d, z_d``
+            (desired), m, one row per tick (e.g. ``TrackingResult.frame``).
+        errors: ``(m,)`` distance of the true from the desired position per row, m.
+        label: legend label of the run.
+        color: matplotlib colour of its lines.
+        lw: line width, points.
+    """
+
+    frame: Any
+    errors: Any
+    label: str
+    color: str
+    lw: float = 1.0
+
+
+def component_errors(axes: Iterable[Any], frame, **line: Any) -> None:
+    """Draw ``x - x_d``, ``y - y_d``, ``z - z_d`` (mm) against time, one per axis.
+
+    Args:
+        axes: three axes, for x, y and z.
+        frame: path log with ``time``, ``x, y, z`` and ``x_d, y_d, z_d`` (s, m).
+        line: keywords of ``Axes.plot`` (colour, width, label).
+    """
+    for ax, name in zip(axes, "xyz", strict=True):
+        ax.plot(frame["time"], 1e3 * (frame[name] - frame[f"{name}_d"]), **line)
+        ax.set_ylabel(f"{name} - {name}$_d$ (mm)")
+
+
+def total_error(ax, time, errors, **line: Any) -> None:
+    """Draw the tracking error ``errors`` ``(m,)`` (m, shown in mm) against ``time`` (s)."""
+    ax.plot(time, 1e3 * errors, **line)
+    ax.set_ylabel(ERROR_LABEL)
+
+
+def tracking_error_panels(axes, runs: Iterable[ErrorRun]) -> None:
+    """The 2 x 2 tracking-error panels: x, y, z errors and the total error against time.
+
+    Each run's total-error line is labelled with its largest error in mm.
+
+    Args:
+        axes: ``(2, 2)`` axes (e.g. ``figure(2, 2, sharex=True)``); the first three get the
+            components, the last the total.
+        runs: the runs, drawn in order.
+    """
+    for run in runs:
+        style = {"color": run.color, "lw": run.lw}
+        component_errors(axes.flat[:3], run.frame, label=run.label, **style)
+        total_error(axes.flat[3], run.frame["time"], run.errors,
+                    label=f"{run.label}: max {1e3 * run.errors.max():.2f} mm", **style)
+    for ax in axes[1]:
+        ax.set_xlabel("time (s)")
 
 
 def draw_robot_3d(ax, robot, pose, *, label_points: bool = True, color: str = "C0") -> None:

@@ -9,9 +9,9 @@ so a cable can go slack. Gravity is along -z. Set a cable length at run time wit
 Settling (:class:`Settler`, :func:`settle`, :func:`settle_many`) has five parts:
 
 1. **Start.** With no initial pose, the EE starts at rest at the lowest point of the feasible set
-   at zero angles (:func:`lowest_point_in_balls`): every cable no longer than its length, so
-   nothing is overstretched. Along a sweep (``continuation=True``) each sample starts, at rest,
-   from the previous sample's rest pose.
+   at zero angles (:func:`cablefk.balls.lowest_point_in_balls`): every cable no longer than
+   its length, so nothing is overstretched. Along a sweep (``continuation=True``) each sample
+   starts, at rest, from the previous sample's rest pose.
 2. **Dynamic relaxation in MuJoCo.** The rest pose of eq. 5 does not depend on the mass, the
    inertia or the damping, only on the weight's direction. The settler therefore uses fictitious
    masses, as dynamic relaxation does: mass and inertia divided by a factor ``s``, gravity
@@ -36,13 +36,14 @@ Settling (:class:`Settler`, :func:`settle`, :func:`settle_many`) has five parts:
    loose stopping test leaves the EE within a fraction of a millimetre of rest; with ``refine``
    the pose is made exact by Newton's method on the KKT conditions of eq. 5 for the taut cables
    MuJoCo found (force and torque balance, taut lengths equal to ``L_i``), with an active-set
-   update (negative tension -> slack, overlong slack cable -> taut). The refined pose is
-   accepted only if it is a local minimum of eq. 5 (tensions >= 0, slack cables no longer than
-   their length, positive semi-definite reduced Hessian) within ``refine_max_shift`` m and
-   ``refine_max_shift_deg`` of the pose MuJoCo came to rest at. At a *neutral* minimum (the
-   EE can turn without changing its height, e.g. two taut cables whose attachment line passes
-   through the centre of mass, as in the paper's robot) the angles are not set by the lengths:
-   only the shift of the centre of mass is checked and the result says ``neutral``.
+   update (negative tension -> slack, overlong slack cable -> taut; :func:`cablefk.kkt.refine`).
+   The refined pose is accepted only if it is a local minimum of eq. 5 (tensions >= 0, slack
+   cables no longer than their length, positive semi-definite reduced Hessian) within
+   ``refine_max_shift`` m and ``refine_max_shift_deg`` of the pose MuJoCo came to rest at. At a
+   *neutral* minimum (the EE can turn without changing its height, e.g. two taut cables whose
+   attachment line passes through the centre of mass, as in the paper's robot) the angles are
+   not set by the lengths: only the shift of the centre of mass is checked and the result says
+   ``neutral``.
 5. **Failures.** A sample whose refinement is rejected settles on from its rest pose with
    ten-times tighter thresholds and is refined again; a sample that still fails, hits
    ``max_steps`` or blows up is settled again from rest by a gentler settler (``s / 10``, down
@@ -56,7 +57,6 @@ Units SI; poses ``[x, y, z, alpha, beta, gamma]`` with the angles read off the r
 from __future__ import annotations
 
 import dataclasses
-import itertools
 import math
 from collections.abc import Mapping
 from functools import lru_cache
@@ -66,21 +66,19 @@ import mujoco
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from cablefk.balls import default_start, lowest_point_in_balls
+from cablefk.kkt import RESIDUAL_LENGTH, refine, residual, swing_frequencies
 from cablefk.robot import Robot, angles_from_rotation, rotation
 
-FloatArray = NDArray[np.float64]
+# The start (cablefk.balls) and the refinement (cablefk.kkt) are parts of settling: their
+# public names stay importable from here.
+__all__ = ["RESIDUAL_LENGTH", "SettleResult", "Settler", "SimParams", "build_model",
+           "choose_speedup", "default_start", "initial_lengths", "initial_position",
+           "lowest_point_in_balls", "mjcf_numbers", "model_extent", "model_xml",
+           "pose_to_qpos", "refine", "residual", "settle", "settle_many", "swing_frequencies",
+           "tendon_limit_forces"]
 
-#: Reference length (m) that makes torque and length errors dimensionless in ``residual``.
-RESIDUAL_LENGTH = 1e-3
-#: Absolute tolerance (m) of "inside a ball" when looking for a feasible start.
-_BALL_TOL = 1e-9
-#: Newton iterations of the refinement, and its tolerance on the KKT residual (relative to the
-#: weight for forces and torques, to _LENGTH_TOL_SCALE for lengths).
-_NEWTON_ITERS = 25
-_NEWTON_TOL = 1e-11
-_LENGTH_TOL_SCALE = 1.0  # m
-#: Active-set rounds of the refinement.
-_ACTIVE_SET_ROUNDS = 6
+FloatArray = NDArray[np.float64]
 
 
 # ----------------------------------------------------------------------------------------------
@@ -254,8 +252,26 @@ def _item(value: Any, index: int) -> Any:
 # ----------------------------------------------------------------------------------------------
 # The MuJoCo model
 # ----------------------------------------------------------------------------------------------
-def _fmt(values: ArrayLike) -> str:
+def mjcf_numbers(values: ArrayLike) -> str:
+    """Numbers as an MJCF attribute value: space-separated, every digit kept (``repr``)."""
     return " ".join(repr(float(v)) for v in np.atleast_1d(np.asarray(values, dtype=float)))
+
+
+def model_extent(robot: Robot) -> float:
+    """The anchors' largest extent along an axis, m (1 if they coincide): the model's scale."""
+    return float(np.ptp(robot.anchors, axis=0).max()) or 1.0
+
+
+def initial_position(robot: Robot) -> FloatArray:
+    """``(3,)`` where the EE starts in the model, m: half the anchors' extent below their
+    centroid."""
+    return robot.anchors.mean(axis=0) - [0.0, 0.0, 0.5 * model_extent(robot)]
+
+
+def initial_lengths(robot: Robot) -> FloatArray:
+    """``(n,)`` cable lengths, m, with the EE at :func:`initial_position` at zero angles
+    (every cable exactly taut there)."""
+    return robot.ik(np.concatenate([initial_position(robot), np.zeros(3)]))
 
 
 def model_xml(robot: Robot, params: SimParams | None = None, speedup: float = 1.0,
@@ -281,22 +297,23 @@ def model_xml(robot: Robot, params: SimParams | None = None, speedup: float = 1.
     if not (math.isfinite(s) and s > 0):
         raise ValueError(f"speedup: must be positive, got {speedup!r}")
     n = robot.n_cables
-    extent = float(np.ptp(robot.anchors, axis=0).max()) or 1.0
-    start = robot.anchors.mean(axis=0) - [0, 0, 0.5 * extent]
+    extent, start = model_extent(robot), initial_position(robot)
     if lengths is None:
-        lengths = robot.ik(np.concatenate([start, np.zeros(3)]))
+        lengths = initial_lengths(robot)
     lengths = robot.check_lengths(lengths)
     mass, inertia, grav = robot.mass / s, robot.inertia / s, robot.gravity * s
     lin, ang = p.linear_damping / math.sqrt(s), p.angular_damping / math.sqrt(s)
     plate = np.maximum(np.abs(robot.attachments).max(axis=0), extent / 100)
     plate[2] = max(plate[2], extent / 200)
     anchors = "\n".join(
-        f'    <site name="anchor{i}" pos="{_fmt(a)}" size="{extent / 80:.6g}" rgba=".2 .2 .8 1"/>'
+        f'    <site name="anchor{i}" pos="{mjcf_numbers(a)}" size="{extent / 80:.6g}" '
+        'rgba=".2 .2 .8 1"/>'
         for i, a in enumerate(robot.anchors))
     attach = "\n".join(
-        f'      <site name="attach{i}" pos="{_fmt(b)}" size="{extent / 120:.6g}" '
+        f'      <site name="attach{i}" pos="{mjcf_numbers(b)}" size="{extent / 120:.6g}" '
         'rgba=".8 .2 .2 1"/>' for i, b in enumerate(robot.attachments))
-    imp = _fmt(p.tendon_solimp)
+    imp = mjcf_numbers(p.tendon_solimp)
+    light = mjcf_numbers(robot.anchors.mean(0) + [0, 0, extent])
     tendons = "\n".join(
         f'    <spatial name="cable{i}" limited="true" range="0 {float(L)!r}" '
         f'solreflimit="{p.tendon_timeconst!r} {p.tendon_dampratio!r}" solimplimit="{imp}" '
@@ -324,12 +341,12 @@ def model_xml(robot: Robot, params: SimParams | None = None, speedup: float = 1.
              width="64" height="64"/>
   </asset>
   <worldbody>
-    <light pos="{_fmt(robot.anchors.mean(0) + [0, 0, extent])}" dir="0 0 -1" directional="true"/>
+    <light pos="{light}" dir="0 0 -1" directional="true"/>
 {anchors}
-    <body name="ee" pos="{_fmt(start)}">
+    <body name="ee" pos="{mjcf_numbers(start)}">
       <joint name="ee" type="free" damping="{lin!r}"/>
-      <inertial pos="0 0 0" mass="{mass!r}" diaginertia="{_fmt(inertia)}"/>
-      <geom name="ee" type="box" size="{_fmt(plate)}" contype="0" conaffinity="0"
+      <inertial pos="0 0 0" mass="{mass!r}" diaginertia="{mjcf_numbers(inertia)}"/>
+      <geom name="ee" type="box" size="{mjcf_numbers(plate)}" contype="0" conaffinity="0"
             rgba=".7 .7 .7 1"/>
 {attach}
     </body>
@@ -353,398 +370,35 @@ def build_model(robot: Robot, params: SimParams | None = None,
     return model
 
 
-# ----------------------------------------------------------------------------------------------
-# A feasible start: the lowest point of an intersection of balls
-# ----------------------------------------------------------------------------------------------
-def lowest_point_in_balls(centres: ArrayLike, radii: ArrayLike) -> tuple[FloatArray, NDArray]:
-    """Lowest point of the intersection of balls, exactly, vectorised over samples.
-
-    The minimum of ``z`` over an intersection of balls in 3-D lies at the bottom of one ball,
-    at the bottom of the circle where two spheres meet, or at a point where three meet; the
-    function enumerates these candidates and keeps the lowest one inside every ball.
-
-    Args:
-        centres: ``(n, 3)`` or ``(m, n, 3)`` ball centres, m.
-        radii: ``(n,)`` or ``(m, n)`` radii, m.
-
-    Returns:
-        ``(points, feasible)``: ``(m, 3)`` (or ``(3,)``) lowest points, NaN where the
-        intersection is empty, and the ``(m,)`` (or scalar) bool ``feasible``.
-    """
-    r = np.asarray(radii, dtype=float)
-    single = r.ndim == 1
-    r = np.atleast_2d(r)
-    c = np.broadcast_to(np.asarray(centres, dtype=float), r.shape + (3,))
-    n = r.shape[1]
-    cands = [c - r[..., None] * np.array([0.0, 0.0, 1.0])]
-    if n >= 2:
-        i, j = np.array(list(itertools.combinations(range(n), 2))).T
-        cands.append(_circle_bottoms(c[:, i], r[:, i], c[:, j], r[:, j]))
-    if n >= 3:
-        i, j, k = np.array(list(itertools.combinations(range(n), 3))).T
-        cands.append(_three_sphere_points(c[:, i], r[:, i], c[:, j], r[:, j], c[:, k], r[:, k]))
-    pts = np.concatenate(cands, axis=1)  # (m, K, 3), NaN where a candidate does not exist
-    gap = np.linalg.norm(pts[:, :, None, :] - c[:, None, :, :], axis=-1) - r[:, None, :]
-    inside = np.all(gap <= _BALL_TOL, axis=-1) & np.all(np.isfinite(pts), axis=-1)
-    z = np.where(inside, pts[..., 2], np.inf)
-    best = np.argmin(z, axis=1)
-    feasible = np.isfinite(z[np.arange(len(z)), best])
-    out = np.where(feasible[:, None], pts[np.arange(len(z)), best], np.nan)
-    return (out[0], bool(feasible[0])) if single else (out, feasible)
-
-
-def _circle_bottoms(c1: FloatArray, r1: FloatArray, c2: FloatArray,
-                    r2: FloatArray) -> FloatArray:
-    """Lowest points of the circles where pairs of spheres meet (NaN where they do not)."""
-    d_vec = c2 - c1
-    d = np.linalg.norm(d_vec, axis=-1)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        nrm = d_vec / d[..., None]
-        a = (d**2 + r1**2 - r2**2) / (2 * d)
-        rho = np.sqrt(r1**2 - a**2)  # NaN where the spheres do not meet
-        centre = c1 + a[..., None] * nrm
-        down = np.array([0.0, 0.0, -1.0]) - nrm * (-nrm[..., 2:3])
-        size = np.linalg.norm(down, axis=-1, keepdims=True)
-        # A horizontal circle (vertical axis) is equally low everywhere: take any point on it.
-        horiz = np.cross(nrm, [1.0, 0.0, 0.0])
-        down = np.where(size > 1e-12, down / size, horiz / np.linalg.norm(horiz, axis=-1,
-                                                                         keepdims=True))
-    return centre + rho[..., None] * down
-
-
-def _three_sphere_points(c1, r1, c2, r2, c3, r3) -> FloatArray:
-    """Both points where triples of spheres meet, ``(m, 2 T, 3)``, NaN where they do not."""
-    with np.errstate(invalid="ignore", divide="ignore"):
-        ex = c2 - c1
-        d = np.linalg.norm(ex, axis=-1)
-        ex = ex / d[..., None]
-        t = c3 - c1
-        i = np.einsum("...k,...k->...", ex, t)
-        ey = t - i[..., None] * ex
-        j = np.linalg.norm(ey, axis=-1)
-        ey = ey / j[..., None]
-        ez = np.cross(ex, ey)
-        x = (r1**2 - r2**2 + d**2) / (2 * d)
-        y = (r1**2 - r3**2 + i**2 + j**2 - 2 * i * x) / (2 * j)
-        z = np.sqrt(r1**2 - x**2 - y**2)
-        base = c1 + x[..., None] * ex + y[..., None] * ey
-        return np.concatenate([base + z[..., None] * ez, base - z[..., None] * ez], axis=1)
-
-
-def default_start(robot: Robot, lengths: ArrayLike) -> tuple[FloatArray, NDArray, NDArray]:
-    """Feasible rest starts: the lowest zero-angle pose with every cable within its length.
-
-    At zero angles attachment ``i`` sits at ``c + b_i``, so ``c`` lies in the ball of radius
-    ``L_i`` about ``a_i - b_i``. Also checks the necessary condition for any pose to exist: the
-    balls of radius ``L_i + |b_i|`` about ``a_i`` meet (eq. 6).
-
-    Args:
-        robot: the robot.
-        lengths: ``(n,)`` or ``(m, n)`` cable lengths, m (validated).
-
-    Returns:
-        ``(poses, has_start, possible)``: ``(m, 6)`` start poses (NaN rows without a start),
-        ``(m,)`` bool a zero-angle start exists, ``(m,)`` bool the relaxation test passed.
-    """
-    L = np.atleast_2d(robot.check_lengths(lengths))
-    point, has_start = lowest_point_in_balls(robot.anchors - robot.attachments, L)
-    reach = L + np.linalg.norm(robot.attachments, axis=1)
-    _, possible = lowest_point_in_balls(robot.anchors, reach)
-    poses = np.concatenate([point, np.where(has_start[:, None], 0.0, np.nan) * np.ones((1, 3))],
-                           axis=1)
-    return poses, has_start, possible
-
-
-# ----------------------------------------------------------------------------------------------
-# Exact refinement: Newton on the KKT conditions of eq. 5, batched over samples
-# ----------------------------------------------------------------------------------------------
-def _skew(v: FloatArray) -> FloatArray:
-    """``(..., 3) -> (..., 3, 3)`` cross-product matrices."""
-    out = np.zeros(v.shape + (3,))
-    out[..., 0, 1], out[..., 0, 2] = -v[..., 2], v[..., 1]
-    out[..., 1, 0], out[..., 1, 2] = v[..., 2], -v[..., 0]
-    out[..., 2, 0], out[..., 2, 1] = -v[..., 1], v[..., 0]
-    return out
-
-
-def _expm_so3(w: FloatArray) -> FloatArray:
-    """Rodrigues: ``(m, 3)`` rotation vectors -> ``(m, 3, 3)`` rotations."""
-    th = np.linalg.norm(w, axis=-1)[:, None, None]
-    k = _skew(w)
-    small = th < 1e-8
-    safe = np.where(small, 1.0, th)
-    a = np.where(small, 1.0, np.sin(safe) / safe)
-    b = np.where(small, 0.5, (1 - np.cos(safe)) / safe**2)
-    return np.eye(3) + a * k + b * (k @ k)
-
-
-def _cable_terms(robot: Robot, c: FloatArray, rot: FloatArray):
-    """Per-cable geometry at poses: ``r = R b`` (m, n, 3), unit ``u`` to the anchor, length."""
-    r = np.einsum("mij,nj->mni", rot, robot.attachments)
-    d = robot.anchors - c[:, None, :] - r
-    rho = np.linalg.norm(d, axis=-1)
-    u = d / rho[..., None]
-    return r, u, rho
-
-
-def _wrench_rows(r: FloatArray, u: FloatArray) -> FloatArray:
-    """``(m, n, 6)`` generalized force of a unit tension: ``[u, r x u]`` (force, torque)."""
-    ru = np.stack([r[..., 1] * u[..., 2] - r[..., 2] * u[..., 1],
-                   r[..., 2] * u[..., 0] - r[..., 0] * u[..., 2],
-                   r[..., 0] * u[..., 1] - r[..., 1] * u[..., 0]], axis=-1)
-    return np.concatenate([u, ru], axis=-1)
-
-
-def _lagrangian_hessian(r, u, rho, lam) -> FloatArray:
-    """``(m, 6, 6)`` Hessian of ``sum_i lam_i (||a_i - c - exp(w) R b_i|| - L_i)`` at w = 0."""
-    eye = np.eye(3)
-    p = (eye - u[..., :, None] * u[..., None, :]) * (lam / rho)[..., None, None]
-    s = _skew(r)
-    ps = p @ s
-    h = np.empty(r.shape[:1] + (6, 6))
-    h[:, :3, :3] = p.sum(axis=1)
-    h[:, :3, 3:] = -ps.sum(axis=1)
-    h[:, 3:, :3] = np.swapaxes(h[:, :3, 3:], 1, 2)
-    ur = np.einsum("mn,mni,mnj->mij", lam, u, r)
-    ww = np.einsum("mnji,mnjl->mil", s, ps) - 0.5 * (ur + np.swapaxes(ur, 1, 2))
-    h[:, 3:, 3:] = ww + np.einsum("mn,mn->m", lam, np.einsum("mni,mni->mn", u, r))[:, None,
-                                                                                  None] * eye
-    return h
-
-
-def _initial_tensions(g: FloatArray, taut: NDArray, weight: FloatArray) -> FloatArray:
-    """Least-squares tensions of the taut cables that balance the weight, ``(m, n)``."""
-    gm = g * taut[..., None]
-    a = gm @ np.swapaxes(gm, 1, 2) + np.eye(g.shape[1]) * (~taut)[:, None, :]
-    a += np.eye(g.shape[1]) * 1e-12
-    return np.linalg.solve(a, (gm @ weight[:, :, None]))[..., 0]
-
-
-def _newton(robot: Robot, c: FloatArray, rot: FloatArray, L: FloatArray, taut: NDArray):
-    """Newton iterations on the KKT system for fixed active sets; returns c, R, lam, ok.
-
-    Unknowns per sample: the centre of mass ``c``, a rotation increment ``w`` (``R <- exp(w) R``)
-    and the tensions ``lam``. Equations: force and torque balance, ``||a_i - c - R b_i|| = L_i``
-    for taut cables and ``lam_i = 0`` for slack ones. Samples leave the loop once converged.
-    """
-    m, n = L.shape
-    c, rot = c.copy(), rot.copy()
-    weight = np.zeros((m, 6))
-    weight[:, 2] = robot.weight
-    r, u, rho = _cable_terms(robot, c, rot)
-    lam = _initial_tensions(_wrench_rows(r, u), taut, weight)
-    ok = np.zeros(m, dtype=bool)
-    live = np.arange(m)
-    idx = np.arange(n)
-    scale = robot.weight / max(float(np.abs(L).max()), 1e-9)
-    for _ in range(_NEWTON_ITERS + 1):
-        cl, rl, laml, Ll, tl = c[live], rot[live], lam[live], L[live], taut[live]
-        r, u, rho = _cable_terms(robot, cl, rl)
-        g = _wrench_rows(r, u)
-        res = np.concatenate([weight[live] - np.einsum("mn,mnk->mk", laml, g),
-                              np.where(tl, rho - Ll, laml)], axis=1)
-        # Converged on the KKT residual, not on the step: at a neutral equilibrium (the EE
-        # free to spin about a line through its centre of mass) the step never vanishes.
-        size = np.maximum(np.abs(res[:, :6]).max(axis=1) / robot.weight,
-                          np.abs(np.where(tl, res[:, 6:], 0.0)).max(axis=1) / _LENGTH_TOL_SCALE)
-        done = size < _NEWTON_TOL
-        ok[live[done]] = True
-        keep = ~done & np.all(np.isfinite(res), axis=1)
-        live, cl, rl, laml, tl, r, u, rho, g, res = (
-            a[keep] for a in (live, cl, rl, laml, tl, r, u, rho, g, res))
-        if live.size == 0 or _ == _NEWTON_ITERS:
-            break
-        kkt = np.zeros((live.size, 6 + n, 6 + n))
-        # Tiny Levenberg term: keeps directions of zero curvature (a point mass's free
-        # rotation, spin about a single cable) from making the system singular.
-        kkt[:, :6, :6] = _lagrangian_hessian(r, u, rho, laml) + np.eye(6) * 1e-10 * scale
-        kkt[:, :6, 6:] = -np.swapaxes(g, 1, 2)
-        kkt[:, 6:, :6] = -g * tl[..., None]
-        kkt[:, 6 + idx, 6 + idx] = np.where(tl, 0.0, 1.0)
-        try:
-            step = np.linalg.solve(kkt, -res[..., None])[..., 0]
-        except np.linalg.LinAlgError:
-            step = np.einsum("mij,mj->mi", np.linalg.pinv(kkt), -res)
-        c[live] = cl + step[:, :3]
-        rot[live] = _expm_so3(step[:, 3:6]) @ rl
-        lam[live] = laml + step[:, 6:]
-    return c, rot, lam, ok
-
-
-def residual(robot: Robot, poses: ArrayLike, lengths: ArrayLike,
-             tensions: ArrayLike) -> FloatArray:
-    """Dimensionless equilibrium residual of poses with tensions (see :class:`SettleResult`).
-
-    Args:
-        robot: the robot.
-        poses: ``(m, 6)`` poses; lengths: ``(m, n)`` cable lengths, m; tensions: ``(m, n)`` N.
-
-    Returns:
-        ``(m,)`` the largest of |net force| / (m g), |net torque| / (m g * 1 mm), and the
-        length error of a taut cable or overstretch of a slack one / 1 mm.
-    """
-    p = np.atleast_2d(np.asarray(poses, dtype=float))
-    L = np.atleast_2d(np.asarray(lengths, dtype=float))
-    t = np.atleast_2d(np.asarray(tensions, dtype=float))
-    r, u, rho = _cable_terms(robot, p[:, :3], rotation(p[:, 3:]))
-    net = np.einsum("mn,mnk->mk", t, _wrench_rows(r, u))
-    net[:, 2] -= robot.weight
-    err = np.where(t > 0, np.abs(rho - L), np.maximum(rho - L, 0.0))
-    return np.maximum.reduce([
-        np.linalg.norm(net[:, :3], axis=1) / robot.weight,
-        np.linalg.norm(net[:, 3:], axis=1) / (robot.weight * RESIDUAL_LENGTH),
-        err.max(axis=1) / RESIDUAL_LENGTH])
-
-
-def refine(robot: Robot, poses: ArrayLike, lengths: ArrayLike, taut: ArrayLike,
-           params: SimParams | None = None
-           ) -> tuple[FloatArray, FloatArray, NDArray, NDArray, NDArray]:
-    """Exact equilibria of eq. 5 near rest poses (Newton on KKT with active-set updates).
-
-    Args:
-        robot: the robot.
-        poses: ``(m, 6)`` approximate rest poses (for instance from MuJoCo), m and rad.
-        lengths: ``(m, n)`` cable lengths, m.
-        taut: ``(m, n)`` bool initial guess of the taut cables.
-        params: for ``refine_max_shift`` and ``refine_max_shift_deg``.
-
-    Returns:
-        ``(poses, tensions, taut, ok, neutral)``: refined ``(m, 6)`` poses, ``(m, n)`` tensions
-        (N), ``(m, n)`` taut flags, ``(m,)`` ok: Newton converged to a local minimum of eq. 5
-        (tensions >= 0, slack cables within their lengths, reduced Hessian positive
-        semi-definite) within the allowed shift of the input pose, and ``(m,)`` neutral: that
-        minimum is neutral (reduced Hessian singular), so its angles are not unique and the
-        rotation shift is not checked.
-    """
-    p = params or SimParams()
-    p0 = np.atleast_2d(np.asarray(poses, dtype=float))
-    L = np.atleast_2d(np.asarray(lengths, dtype=float))
-    active = np.atleast_2d(np.asarray(taut, dtype=bool)).copy()
-    m, n = L.shape
-    rot0 = rotation(p0[:, 3:])
-    c_out, rot_out = p0[:, :3].copy(), rot0.copy()
-    lam_out = np.zeros((m, n))
-    ok = np.zeros(m, dtype=bool)
-    todo = np.all(np.isfinite(p0), axis=1) & active.any(axis=1)
-    tol_t = 1e-9 * robot.weight
-    for _ in range(_ACTIVE_SET_ROUNDS):
-        rows = np.flatnonzero(todo)
-        if rows.size == 0:
-            break
-        c, rot, lam, newton_ok = _newton(robot, p0[rows, :3], rot0[rows], L[rows], active[rows])
-        r, u, rho = _cable_terms(robot, c, rot)
-        drop = active[rows] & (lam < -tol_t)
-        add = ~active[rows] & (rho > L[rows] + 1e-10)
-        changed = (drop | add).any(axis=1)
-        # Drop the most negative tension (or add the most overlong cable) one at a time.
-        new = active[rows].copy()
-        worst_drop = np.argmin(np.where(drop, lam, np.inf), axis=1)
-        worst_add = np.argmax(np.where(add, rho - L[rows], -np.inf), axis=1)
-        has_drop = drop.any(axis=1)
-        new[has_drop, worst_drop[has_drop]] = False
-        only_add = ~has_drop & add.any(axis=1)
-        new[only_add, worst_add[only_add]] = True
-        active[rows] = new
-        done = newton_ok & ~changed
-        c_out[rows[done]], rot_out[rows[done]] = c[done], rot[done]
-        lam_out[rows[done]] = np.where(active[rows[done]], np.maximum(lam[done], 0.0), 0.0)
-        ok[rows[done]] = True
-        todo[rows[done]] = False
-        todo[rows[~newton_ok]] = False
-        todo &= active.any(axis=1)
-    second, _ = _second_order(robot, c_out, rot_out, lam_out, active)
-    # Strictness on the loaded cables only: a cable at its length without tension does not
-    # fix the angles (the end of a neutral segment of minima is itself neutral).
-    loaded = active & (lam_out > tol_t)
-    _, strict = _second_order(robot, c_out, rot_out, lam_out, loaded)
-    ok &= second
-    shift = np.linalg.norm(c_out - p0[:, :3], axis=1)
-    turn = np.degrees(_rotation_angle(np.swapaxes(rot0, 1, 2) @ rot_out))
-    # At a neutral equilibrium the angles are not set by the lengths (the EE can spin about a
-    # line through its centre of mass), so only the move of the centre of mass is checked.
-    ok &= (shift <= p.refine_max_shift) & ((turn <= p.refine_max_shift_deg) | ~strict)
-    out = np.concatenate([c_out, angles_from_rotation(rot_out)], axis=1)
-    # Taut means carrying load: a cable at its length with zero tension counts as slack.
-    loaded &= ok[:, None]
-    return out, np.where(loaded, lam_out, 0.0), loaded, ok, ~strict & ok
-
-
-def _rotation_angle(rot: FloatArray) -> FloatArray:
-    """Rotation angles (rad) of ``(m, 3, 3)`` matrices."""
-    return np.arccos(np.clip((np.trace(rot, axis1=1, axis2=2) - 1) / 2, -1.0, 1.0))
-
-
-def _second_order(robot: Robot, c, rot, lam, active) -> tuple[NDArray, NDArray]:
-    """Second-order test of KKT points: ``(ok, strict)``, each ``(m,)`` bool.
-
-    ``ok``: the reduced Hessian of the Lagrangian on the taut cables' tangent space is
-    positive semi-definite (a local minimum). ``strict``: it is positive definite; otherwise
-    the EE can turn (or move) without changing its height, a neutral equilibrium.
-    """
-    r, u, rho = _cable_terms(robot, c, rot)
-    g = _wrench_rows(r, u) * active[..., None]
-    h = _lagrangian_hessian(r, u, rho, lam)
-    _, sv, vh = np.linalg.svd(g, full_matrices=True)  # rows of vh beyond the rank: null space
-    rank = np.sum(sv > 1e-9, axis=1)
-    ok = np.ones(len(c), dtype=bool)
-    strict = np.ones(len(c), dtype=bool)
-    for k in np.unique(rank):
-        rows = np.flatnonzero(rank == k)
-        if k >= 6:
-            continue
-        z = vh[rows, k:]
-        eig = np.linalg.eigvalsh(z @ h[rows] @ np.swapaxes(z, 1, 2))
-        big = np.maximum(np.abs(eig).max(axis=1), 1e-300)
-        ok[rows] = eig.min(axis=1) >= -1e-8 * np.maximum(big, robot.weight)
-        strict[rows] = eig.min(axis=1) > 1e-6 * big
-    return ok, strict
-
-
-# ----------------------------------------------------------------------------------------------
-# Settling
-# ----------------------------------------------------------------------------------------------
-def _qpos(pose: FloatArray) -> FloatArray:
-    quat = np.empty(4)
-    mujoco.mju_mat2Quat(quat, rotation(pose[3:]).ravel())
-    return np.concatenate([pose[:3], quat])
+def pose_to_qpos(pose: ArrayLike) -> FloatArray:
+    """Free-joint ``qpos`` ``(7,)`` (position m, quaternion w x y z) of a pose ``(6,)``."""
+    p = np.asarray(pose, dtype=float)
+    quat = np.zeros(4)
+    mujoco.mju_mat2Quat(quat, rotation(p[3:]).reshape(-1))
+    return np.r_[p[:3], quat]
 
 
 def _pose_of(data: mujoco.MjData) -> FloatArray:
     return np.concatenate([data.xpos[1], angles_from_rotation(data.xmat[1].reshape(3, 3))])
 
 
-def swing_frequencies(robot: Robot, pose: ArrayLike, tension: ArrayLike,
-                      taut: ArrayLike) -> FloatArray:
-    """Natural frequencies (rad/s) of small swings about an equilibrium, ascending.
+_LIMIT_TENDON = int(mujoco.mjtConstraint.mjCNSTR_LIMIT_TENDON)
 
-    Linearised on the tangent space of the taut cables: the reduced Hessian of the
-    Lagrangian (tensions as multipliers) against the reduced mass matrix (mass, inertia).
 
-    Args:
-        robot: the robot; pose: ``(6,)`` equilibrium; tension: ``(n,)`` N; taut: ``(n,)``.
+def tendon_limit_forces(data: mujoco.MjData, n: int) -> FloatArray:
+    """Tendon-limit constraint forces ``(n,)`` N of tendons ``0..n-1`` (0 for a slack one).
 
-    Returns:
-        ``(6 - rank,)`` frequencies; zero for neutral directions.
+    These are the cable tensions of the model: a limited tendon pulls only at its limit.
     """
-    p = np.asarray(pose, dtype=float)
-    active = np.asarray(taut, dtype=bool)[None]
-    rot = rotation(p[3:])[None]
-    r, u, rho = _cable_terms(robot, p[None, :3], rot)
-    g = (_wrench_rows(r, u) * active[..., None])[0]
-    h = _lagrangian_hessian(r, u, rho, np.asarray(tension, dtype=float)[None])[0]
-    _, sv, vh = np.linalg.svd(g, full_matrices=True)
-    z = vh[int(np.sum(sv > 1e-9)):]
-    if z.size == 0:
-        return np.zeros(0)
-    mass = np.zeros((6, 6))
-    mass[:3, :3] = np.eye(3) * robot.mass
-    mass[3:, 3:] = rot[0] @ np.diag(robot.inertia) @ rot[0].T
-    chol = np.linalg.cholesky(z @ mass @ z.T)
-    inv = np.linalg.inv(chol)
-    eig = np.linalg.eigvalsh(inv @ (z @ h @ z.T) @ inv.T)
-    return np.sqrt(np.clip(eig, 0.0, None))
+    nefc = data.nefc
+    rows = data.efc_type[:nefc] == _LIMIT_TENDON
+    return np.bincount(data.efc_id[:nefc][rows], weights=data.efc_force[:nefc][rows],
+                       minlength=n)[:n]
 
 
+# ----------------------------------------------------------------------------------------------
+# Settling
+# ----------------------------------------------------------------------------------------------
 @lru_cache(maxsize=32)
 def choose_speedup(robot: Robot, params: SimParams) -> float:
     """Fictitious-mass factor of the settling model for this robot.
@@ -756,10 +410,7 @@ def choose_speedup(robot: Robot, params: SimParams) -> float:
     """
     p = params
     gentle = min(p.relaxation_speedup, 16.0)
-    extent = float(np.ptp(robot.anchors, axis=0).max()) or 1.0
-    start = robot.anchors.mean(axis=0) - [0.0, 0.0, 0.5 * extent]
-    lengths = robot.ik(np.concatenate([start, np.zeros(3)]))
-    probe = Settler(robot, p, speedup=gentle).settle(lengths)
+    probe = Settler(robot, p, speedup=gentle).settle(initial_lengths(robot))
     if not probe.converged:
         return gentle
     omega = swing_frequencies(robot, probe.pose, probe.tension, probe.taut)
@@ -846,14 +497,6 @@ class Settler:
         # A soft tendon limit that carries load is stretched past L_i; slack ones are shorter.
         return self.data.ten_length >= lengths - 1e-7
 
-    def _limit_forces(self) -> FloatArray:
-        """Tendon-limit forces (N) of the current MuJoCo state, one per cable."""
-        d = self.data
-        rows = d.efc_type == mujoco.mjtConstraint.mjCNSTR_LIMIT_TENDON
-        out = np.zeros(self.robot.n_cables)
-        np.add.at(out, d.efc_id[rows], d.efc_force[rows])
-        return out
-
     # -- public API -----------------------------------------------------------------------------
     def settle(self, lengths: ArrayLike, initial_pose: ArrayLike | None = None) -> SettleResult:
         """Settle one sample.
@@ -911,11 +554,11 @@ class Settler:
                 status[j], prev = "no_equilibrium", -1
                 continue
             if starts is not None:
-                q0 = _qpos(starts[j])
+                q0 = pose_to_qpos(starts[j])
             elif continuation and prev >= 0 and (ten[prev] - L[j]).max() <= p.max_start_overstretch:
                 q0 = raw_q[prev]
             elif has_start[j]:
-                q0 = _qpos(default[j])
+                q0 = pose_to_qpos(default[j])
             else:
                 status[j], prev = "no_start", -1
                 continue
@@ -926,7 +569,7 @@ class Settler:
             raw_q[j], raw_x[j, :3], raw_x[j, 3:] = data.qpos, data.xpos[1], data.xmat[1]
             ten[j] = data.ten_length
             if not p.refine:
-                forces[j] = self._limit_forces()
+                forces[j] = tendon_limit_forces(data, n)
             prev = j
         raw = np.concatenate([raw_x[:, :3], angles_from_rotation(raw_x[:, 3:].reshape(m, 3, 3))],
                              axis=1)

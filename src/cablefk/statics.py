@@ -41,6 +41,7 @@ import scipy.sparse as sp
 from numpy.typing import ArrayLike, NDArray
 from scipy.optimize import minimize, nnls
 
+from cablefk.balls import outer_radii
 from cablefk.robot import Robot, angles_from_rotation, rotation
 
 FloatArray = NDArray[np.float64]
@@ -470,8 +471,7 @@ def outer_ball_lowest_point(robot: Robot, lengths: ArrayLike, backend: str = "cl
     no pose at all, and the height found is a lower bound on the equilibrium height.
     """
     lengths = robot.check_lengths(lengths)
-    return lowest_point_point_mass(robot, lengths + np.linalg.norm(robot.attachments, axis=1),
-                                   backend, tensions)
+    return lowest_point_point_mass(robot, outer_radii(robot, lengths), backend, tensions)
 
 
 # --------------------------------------------------------------------------- eq. 5, SLSQP

@@ -26,6 +26,7 @@ import pandas as pd
 from numpy.typing import ArrayLike, NDArray
 
 from cablefk import statics
+from cablefk.balls import outer_radii
 from cablefk.robot import Robot, rotation
 
 FloatArray = NDArray[np.float64]
@@ -40,7 +41,7 @@ def shell_radii(robot: Robot, lengths: ArrayLike) -> tuple[FloatArray, FloatArra
     """
     lengths = robot.check_lengths(lengths)
     arm = np.linalg.norm(robot.attachments, axis=1)
-    return np.maximum(lengths - arm, 0.0), lengths + arm
+    return np.maximum(lengths - arm, 0.0), outer_radii(robot, lengths)
 
 
 def shell_count(robot: Robot, lengths: ArrayLike, points: ArrayLike,

@@ -7,32 +7,20 @@ attachments are scaled to each diameter (cablefk.control.scaled_end_effector).
 import numpy as np
 import pandas as pd
 
-from cablefk.control import (
-    ControlParams,
-    MujocoPlant,
-    plant_limits,
-    scaled_end_effector,
-    track,
-)
-from cablefk.helix import Helix
+from cablefk.control import TrackingSetup, scaled_end_effector, track
 from cablefk.io import atomic_path, rule_log
-from cablefk.robot import Robot
-from cablefk.sim import SimParams
 
 
 def main(sm) -> None:
-    cfg, size = sm.params.control, sm.params.ee_size
-    base = Robot.from_config(sm.params.robot)
-    helix = Helix.from_config(cfg["helix"])
-    params = ControlParams.from_config(cfg)
-    sim_params = SimParams.from_config(sm.params.sim)
+    size = sm.params.ee_size
+    setup = TrackingSetup.from_config(sm.params.robot, sm.params.control, sm.params.sim)
     diameters = sorted(set(map(float, size["diameters"])) | {float(size["small"]),
                                                              float(size["large"])})
     frames = []
     for d in diameters:
-        robot = scaled_end_effector(base, d, size["reference_diameter"])
-        plant = MujocoPlant(robot, sim_params=sim_params, **plant_limits(cfg))
-        result = track(robot, plant, helix, params, feedback="open_loop")
+        robot = scaled_end_effector(setup.robot, d, size["reference_diameter"])
+        result = track(robot, setup.plant(robot), setup.helix, setup.params,
+                       feedback="open_loop")
         f = result.frame[["time", "x_d", "y_d", "z_d", "x", "y", "z", "alpha", "beta", "gamma"]]
         frames.append(f.assign(diameter=d, completed=result.completed,
                                attachment_radius=float(np.linalg.norm(robot.attachments,

@@ -85,13 +85,11 @@ def main(sm) -> None:
     for col, zoom in ((2, False), (3, True)):
         draw_slice(fig.add_subplot(1, 3, col), anchor, inner[k], outer[k], arm, lengths[k],
                    zoom)
-    fig.suptitle(f"Fig. 4 (reproduced): workspace of taut cable {k + 1} (eq. 6), "
+    plots.finish(fig, sm.output[0],
+                 f"Fig. 4 (reproduced): workspace of taut cable {k + 1} (eq. 6), "
                  f"l = {1e3 * lengths[k]:.1f} mm, b = |b_{k + 1}| = {1e3 * arm:.1f} mm "
                  f"(dataset sample {workspace.sample_ids(frame)[row]})\n"
                  "left: the shell's lower half, a quarter cut away", fontsize=8)
-    fig.tight_layout()
-    io.save_figure(fig, sm.output[0])
-    plots.close(fig)
 
 
 with io.rule_log(snakemake):  # noqa: F821

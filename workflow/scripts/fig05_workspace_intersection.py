@@ -106,14 +106,12 @@ def main(sm) -> None:
             int(cfg["grid_points"]))
     draw_slice(fig.add_subplot(1, 2, 2), robot, lengths, points, int(cfg["slice_points"]),
                int(cfg["grid_points"]))
-    fig.suptitle(f"Fig. 5 (reproduced): workspace for lengths "
+    plots.finish(fig, sm.output[0],
+                 f"Fig. 5 (reproduced): workspace for lengths "
                  f"{np.round(1e3 * lengths, 1).tolist()} mm (dataset sample "
                  f"{workspace.sample_ids(frame)[row]})\nlowest point: SOCP vs MuJoCo "
                  f"{gap_um:.2g} um apart; the outer shells' lowest point (projected onto the "
                  f"slice) lies {bound_mm:.2f} mm below the rest COM", fontsize=8)
-    fig.tight_layout()
-    io.save_figure(fig, sm.output[0])
-    plots.close(fig)
 
 
 with io.rule_log(snakemake):  # noqa: F821

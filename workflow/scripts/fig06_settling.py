@@ -32,8 +32,7 @@ def release_poses(robot, lengths, rest, cfg, rng, tries=100_000):
 def simulate(model, data, robot, pose, duration, every=5):
     """Time (s), COM (m) and potential energy m g z (J) of a release at rest from ``pose``."""
     mujoco.mj_resetData(model, data)  # time 0, at rest, no warm start
-    data.qpos[:3] = pose[:3]
-    mujoco.mju_mat2Quat(data.qpos[3:7], robot.rotation(pose[3:]).ravel())
+    data.qpos[:7] = sim.pose_to_qpos(pose)
     mujoco.mj_forward(model, data)
     count = int(round(duration / (model.opt.timestep * every)))
     t, com = np.zeros(count + 1), np.zeros((count + 1, 3))
@@ -74,14 +73,12 @@ def main(sm) -> None:
     for ax in axes[1]:
         ax.set_xlabel("time (s)")
     axes[0, 0].legend(fontsize=6)
-    fig.suptitle(f"Fig. 6 (reproduced): {len(poses)} releases at fixed lengths "
+    plots.finish(fig, sm.output[0],
+                 f"Fig. 6 (reproduced): {len(poses)} releases at fixed lengths "
                  f"{np.round(lengths, 4).tolist()} m\nall come to rest within "
                  f"{1e6 * max(finals):.2g} um of the lowest point (physical model, damping "
                  f"{params.linear_damping:g} N s/m, {params.angular_damping:g} N m s/rad)",
                  fontsize=8)
-    fig.tight_layout()
-    io.save_figure(fig, sm.output[0])
-    plots.close(fig)
 
 
 with io.rule_log(snakemake):  # noqa: F821

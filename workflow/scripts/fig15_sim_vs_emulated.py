@@ -3,7 +3,7 @@
 import numpy as np
 import pandas as pd
 
-from cablefk import io, plots
+from cablefk import plots
 from cablefk.io import rule_log
 
 
@@ -36,11 +36,8 @@ def main(sm) -> None:
     bar.set_ylabel("distance (mm)")
     bar.legend(fontsize=7)
     bar.set_title("position differences per point", fontsize=9)
-    fig.suptitle("Fig. 15 (EMULATED, not hardware): FK model and simulation against the "
-                 "emulated robot at points across the workspace", fontsize=10)
-    fig.tight_layout()
-    io.save_figure(fig, sm.output[0])
-    plots.close(fig)
+    plots.finish(fig, sm.output[0], "Fig. 15 (EMULATED, not hardware): FK model and simulation "
+                 "against the emulated robot at points across the workspace")
 
 
 with rule_log(snakemake):  # noqa: F821

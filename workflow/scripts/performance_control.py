@@ -8,20 +8,9 @@ import time
 import numpy as np
 import pandas as pd
 
-from cablefk.control import (
-    ControlParams,
-    MujocoPlant,
-    PDController,
-    TrackingResult,
-    plant_limits,
-    track,
-    training_region,
-)
+from cablefk.control import PDController, TrackingResult, TrackingSetup, track
 from cablefk.fk import FKModel, dataset_arrays
-from cablefk.helix import Helix
 from cablefk.io import rule_log, write_table
-from cablefk.robot import Robot
-from cablefk.sim import SimParams
 
 TICK_GOAL_US = 50.0  # issue 6: FK + PD + Jacobian + integration within 50 us
 REALTIME_GOAL = 10.0  # issue 6: the closed-loop simulation at least 10x faster than real time
@@ -40,8 +29,8 @@ def per_call_us(fn, inputs) -> np.ndarray:
 
 def main(sm) -> None:
     cfg = sm.params.control
-    robot = Robot.from_config(sm.params.robot)
-    params = ControlParams.from_config(cfg)
+    setup = TrackingSetup.from_config(sm.params.robot, cfg, sm.params.sim)
+    robot, params = setup.robot, setup.params
     model = FKModel.load(sm.input.model)
     log = TrackingResult.from_parquet(sm.input.log).frame
     n = robot.n_cables
@@ -67,12 +56,10 @@ def main(sm) -> None:
     tick_us = per_call_us(tick, list(zip(L, desired, ff, strict=True)))
 
     Lt, Pt = dataset_arrays(pd.read_parquet(sm.input.dataset), "train")
-    length_box, position_box = training_region(Lt, Pt, cfg["training_box_margin"])
-    helix = Helix.from_config(cfg["helix"])
-    plant = MujocoPlant(robot, sim_params=SimParams.from_config(sm.params.sim),
-                        **plant_limits(cfg))
+    length_box, position_box = setup.training_boxes(Lt, Pt)
+    plant = setup.plant()
     t0 = time.perf_counter()
-    run = track(robot, plant, helix, params, feedback="estimate", estimator=model.predict,
+    run = track(robot, plant, setup.helix, params, feedback="estimate", estimator=model.predict,
                 length_box=length_box, position_box=position_box)
     wall = time.perf_counter() - t0
     simulated = float(run.frame["time"].iloc[-1]) + params.settle_time
