@@ -23,7 +23,6 @@ def test_splice_replaces_only_the_block():
 @pytest.mark.parametrize("name", sorted(BLOCKS))
 def test_committed_readme_matches_committed_reports(name):
     source = REPO / BLOCKS[name]
-    if not source.exists():
-        pytest.skip(f"{BLOCKS[name]} not built yet")
+    assert source.exists(), f"{BLOCKS[name]} is committed from the full run (make reproduce)"
     text = (REPO / "README.md").read_text()
     assert readme.block(text, name).strip() == source.read_text().strip()
