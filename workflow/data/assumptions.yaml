@@ -147,3 +147,45 @@ entries:
     reason: "No other force is given anywhere in the paper."
     keys: [robot.gravity]
     measured: "-"
+  - id: lolimot_paper_neurons
+    paper: "Sec. 3, Fig. 11, Sec. 8 item 8"
+    question: "Neuron counts for alpha and beta are not stated (x, y, z 10; gamma 6)."
+    decision: "alpha and beta get 10 neurons, like the positions."
+    reason: "Both are tilts driven by the position offset, the same kind of map as x and y; gamma (the spin) is the one the paper singles out with 6."
+    keys: [lolimot.paper_neurons]
+    measured: "reports/nn_errors.md (selection paper)"
+  - id: lolimot_algorithm
+    paper: "Sec. 3 eqs. 7-11, Sec. 8 item 8"
+    question: "The sigma factor, the error that picks the worst local model, input normalisation, stopping rule."
+    decision: "Nelles's algorithm: the first model covers the data's bounding box; sigma = k_sigma x the rectangle's extent per input; the worst model is the one with the largest validity-weighted squared error; each trial halves it along one input and the split that lowers the global error most is kept; only the two new local models are re-estimated; inputs are scaled to the unit box internally."
+    reason: "k_sigma = 0.4 is the default of Nelles's own toolbox (extent / 2.5); the unit-box scaling makes the model independent of input units (tested)."
+    keys: [lolimot.k_sigma, lolimot.min_samples_leaf, lolimot.ridge]
+    measured: "reports/nn_errors.md; figures/fig11_rmse_vs_neurons.png"
+  - id: neuron_selection
+    paper: "Sec. 3 ('trial and error until train and test errors were lowest and closest')"
+    question: "Choosing the neuron count on the test set would leak it."
+    decision: "Two selections, both reported: the paper's counts, and the count with the lowest error on a seeded held-out share of the training split (never the test split), up to max_neurons."
+    reason: "Test error is shown only in Fig. 11; the choice never sees it."
+    keys: [lolimot.validation_fraction, lolimot.max_neurons]
+    measured: "reports/nn_errors.md (selection validation); figures/fig11_rmse_vs_neurons.png"
+  - id: improved_inputs
+    paper: "(extension)"
+    question: "The paper's recipe (raw lengths) gives errors of millimetres to centimetres."
+    decision: "An improved model, beside the paper's and never replacing it: inputs are the lengths plus the position trilaterated at zero angles (closed form, any number of cables), k_sigma chosen per output on held-out data. It is the controller's model (results/fk_model.json) because it has the lower held-out error."
+    reason: "The trilateration carries most of the position; the network then learns the static shift, which is small and smooth."
+    keys: [lolimot.improved_features, lolimot.improved_max_neurons, lolimot.improved_k_sigma]
+    measured: "reports/nn_errors.md (selection improved); reports/tracking.md"
+  - id: off_manifold
+    paper: "(extension)"
+    question: "The training lengths lie on the 3-D set that zero-angle IK produces; a controller commands lengths off it."
+    decision: "A seeded test set of lengths perturbed by Gaussian noise and settled in MuJoCo; training on such data is a config option, off by default."
+    reason: "Augmenting lowers the off-manifold error but raises the on-manifold angle error past the 1 deg goal, so the default keeps the paper's data."
+    keys: [offmanifold.length_noise_m, offmanifold.train_augment, offmanifold.train_samples]
+    measured: "reports/offmanifold.md"
+  - id: baselines
+    paper: "Sec. 3 (claim C4)"
+    question: "How the MLP and RBF networks the paper dismissed were set up."
+    decision: "One standardised multi-output MLP (Adam, early stopping) and RBF kernel ridge on a random training subset, each tuned over a small grid on the same held-out data as LoLiMoT."
+    reason: "A fair test of 'weak training power' needs each model tuned as carefully as LoLiMoT."
+    keys: [baselines.mlp_hidden, baselines.mlp_alpha, baselines.rbf_subset, baselines.rbf_gamma]
+    measured: "reports/baselines.md; reports/comparison.md (claim_mlp_rbf_weak)"
