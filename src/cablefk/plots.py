@@ -138,3 +138,35 @@ def set_equal_3d(ax, points) -> None:
     ax.set_ylim(centre[1] - half, centre[1] + half)
     ax.set_zlim(centre[2] - half, centre[2] + half)
     ax.set_box_aspect((1, 1, 1))
+
+
+def output_error_figure(errors, split: str, outputs, display, colours=("0.55", "C0")):
+    """Figs. 9-10: error of each output over the samples of one split, one panel an output.
+
+    Args:
+        errors: ``{model name: (m, k) predicted - true}`` in SI units (m, rad).
+        split: the split's name, for labels (``train`` or ``test``).
+        outputs: the ``k`` output names, in column order.
+        display: ``{output: (unit, factor)}`` to convert SI to the shown unit.
+        colours: one matplotlib colour per model, in ``errors`` order.
+
+    Returns:
+        The figure (``len(outputs) / 2`` rows by 2 columns).
+    """
+    import numpy as np
+
+    fig, axes = figure(int(np.ceil(len(outputs) / 2)), 2, figsize=(10, 7), sharex=True)
+    for (name, err), colour in zip(errors.items(), colours, strict=False):
+        idx = np.arange(len(err))
+        for j, (o, ax) in enumerate(zip(outputs, axes.T.ravel(), strict=False)):
+            unit, k = display[o]
+            e = err[:, j] * k
+            ax.plot(idx, e, ".", ms=1, color=colour, rasterized=True,
+                    label=f"{name}: MAE {np.abs(e).mean():.3g} {unit}")
+            ax.set(ylabel=f"{o} error ({unit})")
+            ax.legend(loc="upper right", fontsize=7, markerscale=8)
+    for ax in axes[-1]:
+        ax.set_xlabel(f"{split} sample")
+    fig.suptitle(f"FK model error on the {split} samples (predicted - settled)", fontsize=9)
+    fig.tight_layout()
+    return fig
