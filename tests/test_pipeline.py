@@ -142,3 +142,26 @@ def test_cluster_executor_after_interrupt_gives_the_same_bytes(smoke_run, tmp_pa
     shutil.rmtree(workdir / ".snakemake" / "locks", ignore_errors=True)
     run_pipeline(workdir, *extra)
     assert_same_outputs(smoke_run, workdir)
+
+
+def planned_rules(workdir: Path, override: Path) -> set[str]:
+    """Rules a dry run would execute after merging ``override`` over the smoke config."""
+    cmd = [*snakemake_cmd(workdir)[:-2], "--configfile", str(SMOKE), str(override), "-n"]
+    proc = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    return set(re.findall(r"^(?:local)?rule (\w+):", proc.stdout + proc.stderr, re.MULTILINE))
+
+
+@pytest.mark.slow
+def test_changing_one_key_reruns_only_what_depends_on_it(smoke_run, tmp_path):
+    figure_key = tmp_path / "figure.yaml"
+    figure_key.write_text("figures:\n  home_position: [0.0, 0.0, 0.12]\n")
+    rules = planned_rules(smoke_run, figure_key)
+    assert "fig08_robot_structure" in rules
+    assert not rules & {"dataset_shard", "train_fk", "simulate_tracking", "uniqueness"}
+    gain = tmp_path / "gain.yaml"
+    gain.write_text("control:\n  kp: 3.0\n")
+    rules = planned_rules(smoke_run, gain)
+    assert {"simulate_tracking", "tracking"} <= rules
+    assert not rules & {"dataset_shard", "train_fk", "validation_equilibrium",
+                        "fig08_robot_structure"}
