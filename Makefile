@@ -25,7 +25,7 @@ $(STAMP): pyproject.toml requirements.lock
 reproduce: $(STAMP)
 	@full=1; force=--forceall; [ -d results ] && full=0 && force=; started=$$($(BIN)/python -c 'import time; print(time.time())'); \
 	prev=$$(mktemp); cp reports/provenance.json $$prev 2>/dev/null || true; \
-	$(BIN)/snakemake --cores $(CORES) --configfile config.yaml $$force && \
+	$(BIN)/snakemake --workflow-profile workflow/profiles/default --cores $(CORES) --configfile config.yaml $$force && \
 	$(BIN)/python -m cablefk.provenance stamp reports/provenance.json --started $$started --full $$full --previous $$prev && \
 	$(BIN)/python -m cablefk.readme README.md headline=reports/headline.md && \
 	$(BIN)/snakemake --cores 1 --configfile config.yaml --report reports/report.html; \

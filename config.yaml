@@ -13,7 +13,7 @@ robot:
   # Table 1 in mm, converted to m. As printed:
   #   a1 = [-130, 240, 260]   a2 = [130, -240, 260]
   #   a3 = [-130, -240, 260]  a4 = [-130, -240, 260]   (a3 = a4: a corner is missing)
-  # Erratum (PAPER.md section 4): each anchor takes the xy sign pattern of its attachment,
+  # Erratum (docs/PAPER.md section 4): each anchor takes the xy sign pattern of its attachment,
   # so the cables do not cross: a 260 x 480 mm rectangle at z = 260 mm.
   anchors:
     - [-0.130,  0.240, 0.260]
@@ -88,7 +88,7 @@ statics:                # equilibrium solvers (cablefk.statics): eq. 5 multi-sta
     tol_feas: 1.0e-12     # primal/dual feasibility, m
     max_iter: 200         # interior-point iterations, count
 
-lolimot:                # LoLiMoT FK models (cablefk.lolimot, cablefk.fk), PAPER.md sec. 3
+lolimot:                # LoLiMoT FK models (cablefk.lolimot, cablefk.fk), docs/PAPER.md sec. 3
   k_sigma: 0.4          # validity width: sigma = k_sigma * rectangle extent per input, dimensionless (Nelles's toolbox default)
   min_samples_leaf: null  # fewest training samples in a new rectangle, count; null = inputs + 1
   ridge: 1.0e-10        # Tikhonov factor on local slopes, relative to the LLM's validity weight, dimensionless
@@ -145,11 +145,11 @@ benchmarks:             # timing of the FK methods (rule performance_fk_methods)
   fk_methods_samples: 200       # kept dataset samples timed by every method, count
   batch_repeats: 20             # repeats of the batched calls (their time is tiny), count
 
-control:                # PD helix tracking, the loop of Fig. 12 (cablefk.control), PAPER.md sec. 4
+control:                # PD helix tracking, the loop of Fig. 12 (cablefk.control), docs/PAPER.md sec. 4
   helix:                # desired path, eq. H: x = c t sin t + x0, y = c t cos t + y0, z = c t + z0
     coefficient: 0.05   # c, m/rad (the paper's 0.05)
     t_start: 0.0        # first helix parameter, rad (the apex of the cone)
-    t_end: 2.4          # last helix parameter, rad: radius c t = 0.12 m, 1 cm inside the anchors' 0.13 m half-width (PAPER.md sec. 8 item 1); the end stays 1 cm below the sweeps' top layer
+    t_end: 2.4          # last helix parameter, rad: radius c t = 0.12 m, 1 cm inside the anchors' 0.13 m half-width (docs/PAPER.md sec. 8 item 1); the end stays 1 cm below the sweeps' top layer
     offset: [0.0, 0.0, 0.09]  # [x0, y0, z0] added to eq. H, m: z0 = 0.09 keeps every closed-loop angle < 41 deg (45 deg filter); the path's top z = 0.21 lies inside the sweeps (settled top layer ~0.219 there)
     duration: 20.0      # time from t_start to t_end, s (peak speed ~ 2 cm/s: quasi-static for the 1 Hz swing)
     time_law: quintic   # linear | quintic: rest to rest, zero velocity and acceleration at both ends

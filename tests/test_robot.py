@@ -15,7 +15,7 @@ angles3 = st.tuples(angle, angle, angle)
 
 
 def eq2_written_out(alpha: float, beta: float, gamma: float) -> np.ndarray:
-    """Eq. 2 of the paper, term by term as reconstructed in PAPER.md section 3 (the oracle)."""
+    """Eq. 2 of the paper, term by term as reconstructed in docs/PAPER.md section 3 (the oracle)."""
     ca, sa, cb, sb, cg, sg = (np.cos(alpha), np.sin(alpha), np.cos(beta), np.sin(beta),
                               np.cos(gamma), np.sin(gamma))
     return np.array([

@@ -265,10 +265,10 @@ def test_two_diagonal_cables_give_a_neutral_equilibrium():
     lengths = robot.ik([-0.1, -0.18, 0.03, 0, 0, 0])
     res = sim.settle(robot, lengths)
     assert res.converged
-    if res.taut.sum() == 2:
-        assert res.neutral
-        pair = np.flatnonzero(res.taut)
-        assert np.allclose(robot.attachments[pair[0]], -robot.attachments[pair[1]])
+    assert res.taut.sum() == 2
+    assert res.neutral
+    pair = np.flatnonzero(res.taut)
+    assert np.allclose(robot.attachments[pair[0]], -robot.attachments[pair[1]])
 
 
 def test_swing_frequencies_of_a_pendulum():

@@ -283,7 +283,7 @@ def test_params_from_config_reads_degrees_and_rejects_bad_values():
     (paper_robot, {}),
 ])
 def test_lowest_equilibrium_agrees_with_mujoco_settling(make, sim_params):
-    sim = pytest.importorskip("cablefk.sim")
+    from cablefk import sim
     robot = make()
     rng = np.random.default_rng(11)
     poses = np.c_[rng.uniform(-0.05, 0.05, (4, 2)), rng.uniform(0.0, 0.12, 4),

@@ -117,7 +117,7 @@ def test_uniqueness_study_is_independent_of_workers_and_counts_releases():
 
 
 def test_uniqueness_study_with_mujoco():
-    sim = pytest.importorskip("cablefk.sim")
+    from cablefk import sim
     robot = paper_robot()
     lengths = robot.ik(np.array([[0.02, 0.04, 0.09, 0, 0, 0]]))
     cfg = workspace.UniquenessSettings(starts=4, releases=3)

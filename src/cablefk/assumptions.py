@@ -36,7 +36,7 @@ def render(entries: Sequence[Mapping[str, Any]], config: Mapping[str, Any],
 
     Args:
         entries: each with ``id``, ``question``, ``decision``, ``reason``, optional
-            ``keys`` (dotted config keys), ``paper`` (where in PAPER.md), ``measured``
+            ``keys`` (dotted config keys), ``paper`` (where in docs/PAPER.md), ``measured``
             (where its effect is measured).
         config: the run's config.
     """

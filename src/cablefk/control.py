@@ -1,6 +1,6 @@
 """PD position control of the cable robot along a desired path (the loop of Fig. 12).
 
-Wiring (PAPER.md section 4; section 8 item 11 leaves it open, this is the decision):
+Wiring (docs/PAPER.md section 4; section 8 item 11 leaves it open, this is the decision):
 
     e      = p_d - c_hat                               position error, m
     v_cmd  = v_ff + kp e + kd de/dt                    Cartesian velocity command, m/s

@@ -1,7 +1,7 @@
 """The desired path of the control experiments: the paper's conical helix (eq. H).
 
 ``x = c t sin t + x0``, ``y = c t cos t + y0``, ``z = c t + z0`` with the coefficient
-``c = 0.05`` m/rad (PAPER.md eq. H). The paper gives neither the range of the parameter
+``c = 0.05`` m/rad (docs/PAPER.md eq. H). The paper gives neither the range of the parameter
 ``t`` nor its timing, so both come from config: ``t`` runs from ``t_start`` to ``t_end``
 over ``duration`` seconds under a time law (``linear``: constant ``dt/dtime``;
 ``quintic``: rest to rest, zero velocity and acceleration at both ends). The offset

@@ -1,6 +1,6 @@
 """LoLiMoT: the local linear model tree of Nelles, as a scikit-learn regressor.
 
-The model (PAPER.md eqs. 7-11) is a sum of ``M`` local linear models (LLMs, "neurons")
+The model (docs/PAPER.md eqs. 7-11) is a sum of ``M`` local linear models (LLMs, "neurons")
 weighted by normalised Gaussian validity functions::
 
     y_hat(u) = sum_i phi_i(u) * (w_i0 + w_i . u)            (7, 8)

@@ -1,6 +1,6 @@
 """The cable robot as an immutable value: geometry, mass properties, IK and Jacobians.
 
-Conventions (PAPER.md sections 2-3, DESIGN.md):
+Conventions (docs/PAPER.md sections 2-3, DESIGN.md):
 
 - World frame G: z up, gravity along -z. Units SI (m, kg, s, rad).
 - Pose ``[x, y, z, alpha, beta, gamma]``: the position of the end-effector frame E origin,
@@ -121,7 +121,7 @@ class Robot:
             raise ValueError(
                 f"robot.anchors: anchors a{i[0] + 1} and a{j[0] + 1} coincide at "
                 f"{anchors[i[0]].tolist()}. Table 1 as printed has a3 = a4; use the corrected "
-                "anchors of the erratum (PAPER.md section 4, reports/assumptions.md)"
+                "anchors of the erratum (docs/PAPER.md section 4, reports/assumptions.md)"
             )
         inertia = np.array(self.inertia, dtype=float).reshape(-1)
         if inertia.shape != (3,) or not np.all(np.isfinite(inertia)):
@@ -223,7 +223,7 @@ class Robot:
     def point_mass_jacobian(self, c: ArrayLike) -> FloatArray:
         """Point-mass control Jacobian (n, 3): rows ``e_i = (c - a_i)^T / ||c - a_i||``.
 
-        With ``b_i = 0`` the length rates are ``dL/dt = J @ dc/dt`` (PAPER.md eq. J).
+        With ``b_i = 0`` the length rates are ``dL/dt = J @ dc/dt`` (docs/PAPER.md eq. J).
         """
         cc = np.asarray(c, dtype=float)
         if cc.shape != (3,) or not np.all(np.isfinite(cc)):

@@ -1,7 +1,7 @@
 """Static equilibrium of a hanging cable robot: the convex fixed-orientation programs and eq. 5.
 
 The end-effector (EE) of an under-constrained cable robot rests at the lowest position of its
-centre of mass (COM) that keeps every cable no longer than its length (PAPER.md eq. 5):
+centre of mass (COM) that keeps every cable no longer than its length (docs/PAPER.md eq. 5):
 
     min_{c, R}  z(c)   s.t.  || c + R b_i - a_i || <= L_i,   i = 1..n.
 

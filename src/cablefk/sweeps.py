@@ -1,4 +1,4 @@
-"""IK layer sweeps: the commanded poses that make the dataset (PAPER.md section 3).
+"""IK layer sweeps: the commanded poses that make the dataset (docs/PAPER.md section 3).
 
 The paper covers the workspace with "layer-by-layer linear motions" with the inverse
 kinematics "assumed correct". Here a layer is a horizontal plane ``z = const``; in each layer

@@ -4,7 +4,7 @@ With cable ``i`` taut at length ``L_i`` and its attachment at distance ``|b_i|``
 centre of mass (COM), the COM lies in a spherical shell about the anchor ``a_i`` with radii
 ``L_i - |b_i|`` (EE folded onto the cable) to ``L_i + |b_i|`` (EE in line with it), eq. 6.
 With slack cables allowed, the COM lies in the outer balls; an equilibrium exists only if
-they intersect, and the COM rests at the lowest reachable point (PAPER.md sec. 2-1).
+they intersect, and the COM rests at the lowest reachable point (docs/PAPER.md sec. 2-1).
 
 The uniqueness study (:func:`uniqueness_study`) tests the paper's claim C3 that this lowest
 point is unique: for many length sets it counts the distinct local minima of eq. 5 found from

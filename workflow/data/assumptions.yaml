@@ -1,7 +1,7 @@
-# Decisions where the paper (PAPER.md) is ambiguous. Rendered into reports/assumptions.md with
+# Decisions where the paper (docs/PAPER.md) is ambiguous. Rendered into reports/assumptions.md with
 # the current value of each config key. `measured` says where the decision's effect shows.
 intro: >
-  Every open question of PAPER.md section 8 and every erratum, with what we decided, the config
+  Every open question of docs/PAPER.md section 8 and every erratum, with what we decided, the config
   key that holds the decision (and the value this run used), and where its effect is measured.
   Change a key in config.yaml and `make reproduce` reruns only the rules that depend on it.
 entries:
@@ -55,7 +55,7 @@ entries:
     paper: "Sec. 2-1 (Fig. 6), procedure step 4"
     question: "How long the model was left to settle and with what dissipation."
     decision: "Dynamic relaxation with fictitious masses (mass and inertia / s, gravity x s, so weight and tensions stay physical), mass-proportional damping, a stopping test on displacement, rotation and speed every check_every steps, then Newton refinement of the KKT conditions of eq. 5 for the taut set MuJoCo found; a refinement is accepted only at a local minimum."
-    reason: "Only the rest pose matters; this reaches it in ~50 steps (0.65 ms per sample) instead of thousands, and the refinement removes the soft tendon limit's stretch."
+    reason: "Only the rest pose matters; this reaches it in tens of steps instead of the thousands light viscous damping needs (reports/performance_settle.md), and the refinement removes the soft tendon limit's stretch."
     keys: [sim.relaxation_speedup, sim.relaxation_damping_rate, sim.check_every, sim.stop_displacement, sim.stop_rotation_deg, sim.stop_speed, sim.refine]
     measured: "reports/performance_settle.md; figures/fig06_settling.png"
   - id: sweeps
@@ -68,8 +68,8 @@ entries:
   - id: data_split
     paper: "Sec. 3, Sec. 8 item 10"
     question: "35k + 18k > 50k; the test set is 'about 18 thousand' and later 'about 20000'."
-    decision: "A seeded draw of 35,000 train and 18,000 test samples from the kept samples; the surplus is marked spare, the rest dropped; all stay in the dataset, flagged."
-    reason: "The brief fixes 35,000 / 18,000; keeping every sample and its flag makes the counts auditable."
+    decision: "A seeded draw of n_train train and n_test test samples from the kept samples (the values below); the surplus is marked spare, the rest dropped; all stay in the dataset, flagged."
+    reason: "The project's brief fixes the two counts; keeping every sample and its flag makes the counts auditable."
     keys: [dataset.n_train, dataset.n_test, seed]
     measured: "reports/dataset_summary.md; reports/comparison.md (dataset_* rows)"
   - id: angle_filter
@@ -95,7 +95,7 @@ entries:
   - id: uniqueness_setup
     paper: "Sec. 2-1, Fig. 5"
     question: "How to test 'the FK solution is unique'."
-    decision: "500 kept length sets, 50 eq. 5 starts each over +-180 deg, minima compared by COM and attachment points; 10 MuJoCo releases per set from random poses within 45 deg."
+    decision: "Random kept length sets, many eq. 5 starts each over a range wider than the workspace, minima compared by COM and attachment points; several MuJoCo releases per set from random poses inside the workspace (counts and ranges below)."
     reason: "Starts wider than the workspace look hard for other minima; comparing attachment points counts statically identical poses once."
     keys: [uniqueness.n_length_sets, uniqueness.starts, uniqueness.start_angle_deg, uniqueness.releases, uniqueness.match_tol_m]
     measured: "reports/uniqueness.md"
@@ -123,7 +123,7 @@ entries:
   - id: ee_size
     paper: "Sec. 2-1 (Fig. 3), Sec. 8 item 6"
     question: "How the EE diameter (4 cm, 10 cm) enters the model, and which EE made the data."
-    decision: "The config robot is the small 4 cm EE; an EE of diameter d has attachments b_i d / reference_diameter on the same square, with the same mass and inertia; the dataset uses the config robot."
+    decision: "The config robot (attachments on the +-10 mm square, a 28 mm circle) is the paper's small 4 cm EE, whose body is taken as larger than its attachment circle; an EE of diameter d has attachments b_i d / reference_diameter on the same square, with the same mass and inertia; the dataset uses the config robot."
     reason: "All b_i have z = 0, so the diameter can only change the attachment radius; mass and inertia are not given per EE."
     keys: [ee_size.reference_diameter, ee_size.small, ee_size.large, ee_size.diameters]
     measured: "reports/ee_size.md; figures/fig03_ee_size.png"
@@ -179,7 +179,7 @@ entries:
     paper: "(extension)"
     question: "The training lengths lie on the 3-D set that zero-angle IK produces; a controller commands lengths off it."
     decision: "A seeded test set of lengths perturbed by Gaussian noise and settled in MuJoCo; training on such data is a config option, off by default."
-    reason: "Augmenting lowers the off-manifold error but raises the on-manifold angle error past the 1 deg goal, so the default keeps the paper's data."
+    reason: "The default keeps the paper's data, so the paper-faithful and improved models are trained on the same samples; set train_augment to true to measure what augmenting does to both error sets."
     keys: [offmanifold.length_noise_m, offmanifold.train_augment, offmanifold.train_samples]
     measured: "reports/offmanifold.md"
   - id: baselines

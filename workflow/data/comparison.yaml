@@ -147,14 +147,14 @@ specs:
       column: max_error_mm
       rel_tolerance: 0.5
       better: lower
-      note: "true position vs helix, FK model (improved) as feedback, MuJoCo 6-DOF plant"
+      note: "true position vs helix, the controller's FK model (results/fk_model.json) as feedback, MuJoCo 6-DOF plant"
     - variant: paper_fk
       source: reports/tracking.csv
       where: {case: closed_loop_fk_paper}
       column: max_error_mm
       rel_tolerance: 0.5
       better: lower
-      note: "the same loop with the paper-recipe FK model"
+      note: "the same loop with the paper-recipe FK model (see reports/tracking.md: completed, stop_reason)"
     - variant: perfect_feedback
       source: reports/tracking.csv
       where: {case: closed_loop_perfect}

@@ -241,7 +241,6 @@ rule performance_lolimot:
         robot=config["robot"],
         statics=config["statics"],
         baselines=config["baselines"],
-        seed=config["seed"],
     threads: 1
     resources:
         mem_mb=1500,

@@ -25,8 +25,9 @@ def main(sm) -> None:
     notes = f"""
     Open loop: the IK lengths of the helix at zero angles (eq. 1 with the EE's own b_i) are
     commanded to the MuJoCo plant; the error is the distance between the true and the desired
-    centre of mass at every control tick. How the diameter enters (PAPER.md sec. 8 item 6 leaves it
-    open): the robot section of config.yaml is the paper's small EE of {ref * 1e3:.0f} mm; an EE of
+    centre of mass at every control tick. How the diameter enters (docs/PAPER.md sec. 8 item 6
+    leaves it open): the robot section of config.yaml is the paper's small EE of
+    {ref * 1e3:.0f} mm; an EE of
     diameter d has the same square attachment pattern scaled by d / {ref * 1e3:.0f} mm, with the
     mass and inertia of config.yaml unchanged, so only the cables' lever arms change. Diameter 0 is
     a point mass, which follows the path up to its dynamic lag. The paper's claim

@@ -48,7 +48,8 @@ def main() -> None:
     extent the percentages refer to.
     Split `train` is the whole training split: `paper` was fitted on all of it, `validation` and
     `improved` on {100 - 100 * sm.params.validation_fraction:g} % of it (the rest chose the counts).
-    `paper_mae` / `paper_pct`: the paper's ~20 mm and ~5 deg (Sec. 3) and 0.4 % / 4 % (Sec. 6),
+    `paper_mae` / `paper_pct`: the paper's ~{paper_mae['mm']:g} mm and ~{paper_mae['deg']:g} deg
+    (Sec. 3) and {paper_pct['mm']:g} % / {paper_pct['deg']:g} % (Sec. 6),
     whose reference quantity the paper does not state.
     """
     write_table(table, sm.output.csv, title="LoLiMoT FK errors", notes=notes, md_path=sm.output.md)

@@ -12,9 +12,6 @@ from cablefk.control import PDController, TrackingResult, TrackingSetup, track
 from cablefk.fk import FKModel, dataset_arrays
 from cablefk.io import rule_log, write_table
 
-TICK_GOAL_US = 50.0  # issue 6: FK + PD + Jacobian + integration within 50 us
-REALTIME_GOAL = 10.0  # issue 6: the closed-loop simulation at least 10x faster than real time
-
 
 def per_call_us(fn, inputs) -> np.ndarray:
     """Wall time (us) of each call ``fn(*args)`` over ``inputs``."""
@@ -65,19 +62,18 @@ def main(sm) -> None:
     simulated = float(run.frame["time"].iloc[-1]) + params.settle_time
     realtime = simulated / wall
 
-    def row(measure, value, unit, goal="", met=""):
-        return {"measure": measure, "value": float(value), "unit": unit, "goal": goal,
-                "meets_goal": met}
+    # The goals are judged in reports/performance.csv (workflow/data/performance_goals.yaml).
+    def row(measure, value, unit):
+        return {"measure": measure, "value": float(value), "unit": unit}
 
     tick_median = float(np.median(tick_us))
     rows = [
-        row("control tick: FK + PD + Jacobian + integration (median)", tick_median, "us",
-            f"<= {TICK_GOAL_US:g}", tick_median <= TICK_GOAL_US),
+        row("control tick: FK + PD + Jacobian + integration (median)", tick_median, "us"),
         row("control tick, 99th percentile", np.percentile(tick_us, 99), "us"),
         row("FK model predict, one sample (median)", np.median(fk_us), "us"),
         row("PD + Jacobian + integration (median)", np.median(pd_us), "us"),
         row("closed loop with FK feedback on the MuJoCo plant: simulated / wall time", realtime,
-            "x real time", f">= {REALTIME_GOAL:g}", realtime >= REALTIME_GOAL),
+            "x real time"),
         row("closed loop: wall time of the run", wall, "s"),
     ]
     table = pd.DataFrame(rows)

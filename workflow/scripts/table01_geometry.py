@@ -40,7 +40,7 @@ def main(sm) -> None:
                    notes="`printed` is Table 1 of the paper as extracted; `used` is config.yaml "
                          "in SI units. Printed a3 = a4 leaves a corner missing and a2 has the "
                          "sign pattern of b3; the erratum gives each anchor the xy sign pattern "
-                         "of its attachment (PAPER.md section 4).")
+                         "of its attachment (docs/PAPER.md section 4).")
 
 
 with io.rule_log(snakemake):  # noqa: F821

@@ -46,7 +46,9 @@ def main(sm) -> None:
     estimate and the true position in the run. `max_error_pct` is relative to the workspace
     extent {extent * 1e3:.1f} mm: the diagonal of the box of every kept dataset position
     ({', '.join(f'{v * 1e3:.0f}' for v in box)} mm along x, y, z), the workspace the FK model was
-    trained on. The paper's numbers (about 20 mm, 0.4 %) are for a MATLAB simulation of its own.
+    trained on. The paper's numbers (about
+    {published['tracking_max_error']:g} mm, {published['tracking_max_error_pct']:g} %) are for a
+    MATLAB simulation of its own.
     """
     write_table(table, sm.output.csv, title="Helix tracking error", notes=" ".join(notes.split()),
                 md_path=sm.output.md)

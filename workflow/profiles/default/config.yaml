@@ -1,4 +1,4 @@
-# Used automatically by `snakemake` run from the repository root (Snakemake's default profile).
+# Project defaults: `snakemake --workflow-profile workflow/profiles/default ...` (make reproduce uses it).
 cores: all
 rerun-incomplete: true
 printshellcmds: true
