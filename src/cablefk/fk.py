@@ -22,7 +22,7 @@ from numpy.typing import ArrayLike, NDArray
 from cablefk import features as _features
 from cablefk.io import write_json
 from cablefk.lolimot import FusedLoLiMoT, LoLiMoTRegressor
-from cablefk.robot import Robot
+from cablefk.robot import Robot, check_lengths
 
 FloatArray = NDArray[np.float64]
 
@@ -91,16 +91,8 @@ class FKModel:
 
     # ---------------------------------------------------------------- fitting
     def _lengths(self, L: ArrayLike, name: str) -> FloatArray:
-        arr = np.asarray(L, dtype=float)
-        n = self.n_cables
-        if arr.ndim not in (1, 2) or (n is not None and arr.shape[-1] != n):
-            raise ValueError(f"{name}: expected cable lengths of shape ({n},) or (m, {n}), got "
-                             f"{arr.shape}")
-        if not np.all(np.isfinite(arr)):
-            raise ValueError(f"{name}: contains NaN or infinite values")
-        if np.any(arr <= 0):
-            raise ValueError(f"{name}: cable lengths must be positive (m)")
-        return arr
+        """Lengths of shape (n,) or (m, n), checked (see :func:`cablefk.robot.check_lengths`)."""
+        return check_lengths(L, self.n_cables, name, max_ndim=2)
 
     def _poses(self, poses: ArrayLike, m: int, name: str) -> FloatArray:
         arr = np.asarray(poses, dtype=float)

@@ -236,12 +236,29 @@ class Robot:
 
     def check_lengths(self, lengths: ArrayLike, name: str = "lengths") -> FloatArray:
         """Validate cable lengths ``(..., n)``: finite, positive, right count. Returns floats."""
-        arr = np.asarray(lengths, dtype=float)
-        if arr.ndim == 0 or arr.shape[-1] != self.n_cables:
-            raise ValueError(f"{name}: expected {self.n_cables} lengths per sample, got shape "
-                             f"{arr.shape}")
-        if not np.all(np.isfinite(arr)):
-            raise ValueError(f"{name}: contains NaN or infinite values")
-        if np.any(arr <= 0):
-            raise ValueError(f"{name}: cable lengths must be positive (m)")
-        return arr
+        return check_lengths(lengths, self.n_cables, name)
+
+
+def check_lengths(lengths: ArrayLike, n_cables: int | None, name: str = "lengths",
+                  max_ndim: int | None = None) -> FloatArray:
+    """Validate cable lengths ``(..., n)``: finite, positive, ``n_cables`` per sample.
+
+    Args:
+        lengths: the array to check, m.
+        n_cables: lengths per sample, or None to accept any count.
+        name: the argument name used in error messages.
+        max_ndim: refuse arrays with more dimensions than this (None: any).
+
+    Returns:
+        The lengths as a float array.
+    """
+    arr = np.asarray(lengths, dtype=float)
+    if (arr.ndim == 0 or (max_ndim is not None and arr.ndim > max_ndim)
+            or (n_cables is not None and arr.shape[-1] != n_cables)):
+        raise ValueError(f"{name}: expected cable lengths, {n_cables or 'n'} per sample, got "
+                         f"shape {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name}: contains NaN or infinite values")
+    if np.any(arr <= 0):
+        raise ValueError(f"{name}: cable lengths must be positive (m)")
+    return arr
