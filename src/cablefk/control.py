@@ -34,7 +34,7 @@ import numpy as np
 import pandas as pd
 from numpy.typing import ArrayLike, NDArray
 
-from cablefk.helix import Helix, check_path
+from cablefk.helix import Helix, StoppedAt, check_path
 from cablefk.robot import Robot, angles_from_rotation
 
 FloatArray = NDArray[np.float64]
@@ -45,7 +45,7 @@ FEEDBACK_MODES = ("estimate", "true", "open_loop")
 POSE_NAMES = ("x", "y", "z", "alpha", "beta", "gamma")
 
 
-class TrackingStopped(RuntimeError):
+class TrackingStopped(StoppedAt, RuntimeError):
     """A tracking run stopped on bad input or a failing plant (raised with ``strict=True``).
 
     Attributes:
@@ -54,12 +54,7 @@ class TrackingStopped(RuntimeError):
         reason: what happened.
     """
 
-    def __init__(self, time: float, point: ArrayLike, reason: str) -> None:
-        self.time = float(time)
-        self.point = np.asarray(point, dtype=float)
-        self.reason = reason
-        super().__init__(f"tracking stopped at time {self.time:.3f} s, desired point "
-                         f"{np.round(self.point, 5).tolist()} m: {reason}")
+    TEMPLATE = "tracking stopped at time {time} s, desired point {point} m"
 
 
 @dataclasses.dataclass(frozen=True)

@@ -29,21 +29,33 @@ FloatArray = NDArray[np.float64]
 TIME_LAWS = ("linear", "quintic")
 
 
-class PathOutsideWorkspace(ValueError):
-    """A desired point the robot cannot hold, or outside the allowed box.
+class StoppedAt:
+    """Mixin for errors that name where along a path something failed.
+
+    Subclasses set ``TEMPLATE`` with ``{time}`` (s, 3 decimals) and ``{point}`` (m, rounded to
+    5 decimals) fields; the reason follows after a colon.
 
     Attributes:
-        time: time of the first failing point, s.
-        point: ``(3,)`` the failing desired position, m.
+        time: time of the failing point, s.
+        point: ``(3,)`` the desired position at that time, m.
         reason: what failed.
     """
+
+    TEMPLATE = "at time {time} s, point {point} m"
 
     def __init__(self, time: float, point: ArrayLike, reason: str) -> None:
         self.time = float(time)
         self.point = np.asarray(point, dtype=float)
         self.reason = reason
-        super().__init__(f"desired path leaves the workspace at time {self.time:.3f} s, "
-                         f"point {np.round(self.point, 5).tolist()} m: {reason}")
+        where = self.TEMPLATE.format(time=f"{self.time:.3f}",
+                                     point=np.round(self.point, 5).tolist())
+        super().__init__(f"{where}: {reason}")
+
+
+class PathOutsideWorkspace(StoppedAt, ValueError):
+    """A desired point the robot cannot hold, or outside the allowed box."""
+
+    TEMPLATE = "desired path leaves the workspace at time {time} s, point {point} m"
 
 
 def _time_law(u: FloatArray, law: str) -> tuple[FloatArray, FloatArray]:
