@@ -10,8 +10,10 @@ CORES  ?= all
 venv: $(STAMP)
 
 # Exact pins come from requirements.lock; the package itself is installed without
-# resolving dependencies again, so nothing outside the lock can sneak in.
-$(STAMP): pyproject.toml requirements.lock
+# resolving dependencies again, so nothing outside the lock can sneak in. The install
+# compiles the FK query kernel (src/cablefk/_fastfk.c, see setup.py), so a change to it
+# reinstalls too.
+$(STAMP): pyproject.toml setup.py requirements.lock src/cablefk/_fastfk.c
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --progress-bar off --upgrade "pip==26.3"
 	$(BIN)/python -m pip install --quiet --progress-bar off -r requirements.lock

@@ -79,6 +79,12 @@ class Trilateration:
         self._b4 = (*self.c0.tolist(), 0.0)
         self._consts = (*self.dbar.tolist(), self.r0, *self.g.tolist())
 
+    def packed(self) -> FloatArray:
+        """The constants of :meth:`one` as one vector ``(4 n + 10,)`` for the C kernel
+        (:mod:`cablefk.kernel`): ``A4`` (4, n) row-major, ``c0`` (3), ``dbar`` (3), ``r0``,
+        ``g`` (3)."""
+        return np.concatenate([self._A4.ravel(), self.c0, self.dbar, [self.r0], self.g])
+
     def one(self, lengths: FloatArray) -> list[float]:
         """Position ``[x, y, z]`` (m) of one sample ``lengths`` (n,) float array, as floats.
 

@@ -20,6 +20,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from cablefk import features as _features
+from cablefk import kernel as _kernel
 from cablefk.io import write_json
 from cablefk.lolimot import FusedLoLiMoT, LoLiMoTRegressor
 from cablefk.robot import Robot, check_lengths
@@ -80,7 +81,24 @@ class FKModel:
         self._k_sigma = [float(k) for k in ks]
         self.models: list[LoLiMoTRegressor] = []
         self._fused: FusedLoLiMoT | None = None
+        self._query = None  # the compiled query (cablefk.kernel), None on the numpy path
         self._n_lengths = None if robot is None else robot.n_cables
+
+    def _set_models(self, models: list[LoLiMoTRegressor]) -> None:
+        """Install the six fitted regressors and build their fused and compiled queries."""
+        self.models = models
+        self._fused = FusedLoLiMoT(models)
+        self._query = _kernel.build(self._fused, self._transform, self._n_lengths, name="L")
+
+    def __getstate__(self) -> dict[str, Any]:
+        state = dict(self.__dict__)
+        state["_query"] = None  # a C object; rebuilt on unpickling
+        return state
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__dict__.update(state)
+        if self.models:
+            self._query = _kernel.build(self._fused, self._transform, self._n_lengths, name="L")
 
     @property
     def n_cables(self) -> int | None:
@@ -123,13 +141,13 @@ class FKModel:
             Lv = self._lengths(L_val, "L_val")
             pv = self._poses(poses_val, Lv.shape[0], "poses_val")
             Fv = self._transform(Lv)
-        self.models = []
+        models = []
         params = {k: v for k, v in self.regressor_params.items() if k != "k_sigma"}
         for j, count in enumerate(self.n_neurons):
             reg = LoLiMoTRegressor(n_neurons=count, k_sigma=self._k_sigma[j], **params)
             reg.fit(F, poses[:, j], *(() if Fv is None else (Fv, pv[:, j])))
-            self.models.append(reg)
-        self._fused = FusedLoLiMoT(self.models)
+            models.append(reg)
+        self._set_models(models)
         return self
 
     def _check_fitted(self) -> None:
@@ -147,9 +165,8 @@ class FKModel:
         if len(counts) != 6:
             raise ValueError(f"counts: expected six neuron counts, got {counts}")
         new = self._empty_copy(counts, self.label if label is None else label)
-        new.models = [m.truncated(min(c, m.n_neurons_)) for m, c in zip(self.models, counts,
-                                                                         strict=True)]
-        new._fused = FusedLoLiMoT(new.models)
+        new._set_models([m.truncated(min(c, m.n_neurons_))
+                         for m, c in zip(self.models, counts, strict=True)])
         return new
 
     def validation_counts(self) -> list[int]:
@@ -186,8 +203,7 @@ class FKModel:
         new = cls([m.n_neurons_ for m in models], first.features, first.robot, label=label,
                   **params)
         new._n_lengths = first._n_lengths
-        new.models = models
-        new._fused = FusedLoLiMoT(models)
+        new._set_models(models)
         return new
 
     @property
@@ -197,22 +213,28 @@ class FKModel:
         return {o: int(m.n_neurons_) for o, m in zip(OUTPUTS, self.models, strict=True)}
 
     # -------------------------------------------------------------- prediction
-    def predict(self, L: ArrayLike) -> FloatArray:
+    def predict(self, L: ArrayLike, threads: int | None = None) -> FloatArray:
         """Pose ``(6,)`` for lengths ``(n,)``, or poses ``(m, 6)`` for lengths ``(m, n)``.
 
-        Units: m and rad. A single sample takes the fast path (a few numpy calls).
+        Units: m and rad. Compiled where the extension is built (:mod:`cablefk.kernel`):
+        one sample in about 2 us, a batch split over ``threads`` (default
+        :func:`cablefk.kernel.default_threads`). Else numpy, one thread.
         """
         fused = self._fused
         if fused is None:
             self._check_fitted()
-        # Fast path (control loop): one float64 sample of the right length, few checks.
+        # Fast path (control loop): one float64 sample of the right length, few checks
+        # (the kernel itself rejects NaN and infinite lengths).
         if type(L) is np.ndarray and L.shape == (self._n_lengths,) and L.dtype == np.float64:
+            if self._query is not None:
+                return self._query.one(L)
             return fused.predict_values(self._transform.one(L))
-        arr = np.asarray(L, dtype=float)
-        arr = self._lengths(arr, "L")
-        if arr.ndim == 1:
-            return self._fused.predict(self._transform(arr[None, :]))[0]
-        return self._fused.predict(self._transform(arr))
+        arr = self._lengths(np.asarray(L, dtype=float), "L")
+        if self._query is not None:
+            out = _kernel.batch(self._query, np.atleast_2d(arr), threads)
+        else:
+            out = fused.predict(self._transform(np.atleast_2d(arr)))
+        return out[0] if arr.ndim == 1 else out
 
     # ----------------------------------------------------------------- storage
     def to_dict(self) -> dict[str, Any]:
@@ -235,8 +257,7 @@ class FKModel:
         model = cls([m.n_neurons_ for m in models], data["features"], robot,
                     label=data.get("label", ""), **data["regressor_params"])
         model._n_lengths = int(data["n_lengths"])
-        model.models = models
-        model._fused = FusedLoLiMoT(models)
+        model._set_models(models)
         return model
 
     def save(self, path: str | Path) -> None:

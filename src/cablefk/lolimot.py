@@ -38,6 +38,8 @@ from numpy.typing import ArrayLike, NDArray
 from sklearn.base import BaseEstimator, RegressorMixin
 from sklearn.utils.validation import check_is_fitted, validate_data
 
+from cablefk import kernel as _kernel
+
 FloatArray = NDArray[np.float64]
 
 #: Version tag of the JSON layout written by :meth:`LoLiMoTRegressor.to_dict`.
@@ -477,11 +479,13 @@ class FusedLoLiMoT:
             raise ValueError("models: all models must have the same number of inputs")
         self.n_features = p
         self.n_outputs = len(models)
-        quad, lin, blocks = [], [], []
+        quad, lin, blocks, centres, inv2s = [], [], [], [], []
         for j, m in enumerate(models):
             loc = m.local_models()
             inv2 = np.where(np.isfinite(loc["sigma"]), 1.0 / loc["sigma"] ** 2, 0.0)
             c = np.where(np.isfinite(loc["sigma"]), loc["centre"], 0.0)
+            centres.append(c)
+            inv2s.append(inv2)
             # log mu = sum_k -0.5 s2 x^2 + s2 c x - 0.5 s2 c^2
             quad.append(np.hstack([-0.5 * inv2, -0.5 * np.sum(inv2 * c * c, axis=1,
                                                                keepdims=True), inv2 * c]))
@@ -490,6 +494,9 @@ class FusedLoLiMoT:
         self.Q = np.ascontiguousarray(np.vstack(quad))  # (K, 2p + 1)
         self.W = np.vstack(lin)  # (K, p + 1): LLM on [1, x]
         self.owner = np.concatenate(blocks)  # (K,) model of each neuron
+        self.centre = np.vstack(centres)  # (K, p) Gaussian centres (0 along constant inputs)
+        self.inv2 = np.vstack(inv2s)  # (K, p) 1 / sigma^2 (0 along constant inputs)
+        self.offsets = np.concatenate([[0], np.cumsum(np.bincount(self.owner))])  # (n_out + 1,)
         K = self.Q.shape[0]
         n_out = self.n_outputs
         # BT (n_out * (p + 2), K): t = BT @ e stacks den_j = sum_{i in j} e_i (first n_out
@@ -504,12 +511,25 @@ class FusedLoLiMoT:
         self._WT = np.ascontiguousarray(self.W.T)
         self._G = np.zeros((K, n_out))
         self._G[np.arange(K), self.owner] = 1.0
+        self._kernel = _kernel.build(self)  # the compiled path (None without the extension)
+
+    def __getstate__(self) -> dict[str, Any]:
+        state = dict(self.__dict__)
+        state["_kernel"] = None  # a C object; rebuilt on unpickling
+        return state
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__dict__.update(state)
+        self._kernel = _kernel.build(self)
 
     def predict_one(self, x: ArrayLike) -> FloatArray:
         """Outputs ``(n_outputs,)`` for one input ``x`` (p,).
 
-        About ten numpy calls in all, whatever the number of models (see class doc).
+        Compiled (:mod:`cablefk.kernel`) where the extension is built, else about ten numpy
+        calls whatever the number of models (see class doc).
         """
+        if self._kernel is not None:
+            return self._kernel.one(x)
         x = np.asarray(x, dtype=np.float64)
         p, n_out = self.n_features, self.n_outputs
         if x.shape != (p,):
@@ -540,11 +560,21 @@ class FusedLoLiMoT:
             return self._check_and_shift(np.array([values], dtype=float))[0]
         return z[self.n_features:].dot(t[n_out:].reshape(-1, n_out)) / den
 
-    def predict(self, X: ArrayLike) -> FloatArray:
-        """Outputs ``(m, n_outputs)`` for inputs ``X`` (m, p), in blocks of rows."""
+    def predict(self, X: ArrayLike, threads: int | None = None) -> FloatArray:
+        """Outputs ``(m, n_outputs)`` for inputs ``X`` (m, p).
+
+        Compiled and split over ``threads`` (default :func:`cablefk.kernel.default_threads`)
+        where the extension is built; else numpy in blocks of rows, on one thread.
+        """
         X = np.asarray(X, dtype=np.float64)
         if X.ndim != 2 or X.shape[1] != self.n_features:
             raise ValueError(f"X: expected shape (m, {self.n_features}), got {X.shape}")
+        if self._kernel is not None:
+            return _kernel.batch(self._kernel, X, threads)
+        return self.predict_numpy(X)
+
+    def predict_numpy(self, X: FloatArray) -> FloatArray:
+        """:meth:`predict` on the numpy path (``X`` (m, p) float64, checked by the caller)."""
         out = np.empty((X.shape[0], self.n_outputs))
         p = self.n_features
         for start in range(0, X.shape[0], _CHUNK):

@@ -241,7 +241,9 @@ rule performance_lolimot:
         robot=config["robot"],
         statics=config["statics"],
         baselines=config["baselines"],
-    threads: 1
+    # Two threads: the batch is split across them; the rule also runs alone, so the timings
+    # do not compete with other jobs.
+    threads: 2
     resources:
         mem_mb=1500,
         runtime=10,

@@ -5,6 +5,7 @@ import json
 import numpy as np
 import pandas as pd
 
+from cablefk import kernel
 from cablefk.baselines import time_batch, time_single_queries
 from cablefk.fk import FKModel, dataset_arrays
 from cablefk.io import rule_log, write_table
@@ -25,8 +26,7 @@ def main() -> None:
     eq5 = [lowest_equilibrium(robot, samples[i % len(samples)], seed=i, params=params).seconds
            for i in range(EQ5_QUERIES)]
     eq5_us = float(np.median(eq5) * 1e6)
-
-
+    threads = int(sm.threads)
 
     def fit_seconds(seconds: dict, name: str) -> float:
         """Fit wall time of a model; the improved one sums its k_sigma grid."""
@@ -40,21 +40,27 @@ def main() -> None:
         model = FKModel.load(getattr(sm.input, name))
         single = time_single_queries(model.predict, samples, sm.params.baselines["timing_repeats"])
         fit_s = fit_seconds(timing["fit_seconds"], name)
+        batch = {t: time_batch(lambda X, t=t, m=model: m.predict(X, threads=t), samples)
+                 for t in sorted({1, threads})}
         rows.append({"model": name if name != "controller" else f"controller ({model.label})",
                      "features": model.features, "neurons_total": sum(model.neurons.values()),
-                     "single_query_us": single, "batch_per_s": time_batch(model.predict, samples),
-                     "train_s": fit_s, "eq5_query_us": eq5_us, "speedup_ratio": eq5_us / single})
+                     "backend": kernel.BACKEND, "single_query_us": single,
+                     "batch_per_s_1_thread": batch[1], "batch_threads": threads,
+                     "batch_per_s": batch[threads], "train_s": fit_s, "eq5_query_us": eq5_us,
+                     "speedup_ratio": eq5_us / single})
     table = pd.DataFrame(rows)
     grid_times = ", ".join(f"{k.removeprefix('improved_')} {v:.1f} s"
                            for k, v in timing["fit_seconds"].items() if k.startswith("improved_k"))
     notes = f"""
     Measured in one run on this machine (2 shared cores; timings are noisy, ratios are the point).
-    `single_query_us`: median of {sm.params.baselines['timing_repeats']} one-sample
+    `backend`: `c` is the compiled query (`cablefk.kernel`, `src/cablefk/_fastfk.c`), `numpy` the
+    fallback. `single_query_us`: median of {sm.params.baselines['timing_repeats']} one-sample
     `FKModel.predict` calls (all 6 outputs, in-process). `batch_per_s`: samples per second of one
-    batched call on >= 200,000 rows. `train_s`: wall time to fit all 6 outputs on
-    {timing['n_train']} training samples (validation: grown to the maximum neuron count on the fit
-    part; improved: the same for every k_sigma of its grid, summed; paper: the paper's counts on
-    the whole split), one thread. Per grid point of the improved model:
+    batched call on >= 200,000 rows split over `batch_threads` threads (this rule's Snakemake
+    threads); `batch_per_s_1_thread` the same call on one thread. `train_s`: wall time to fit
+    all 6 outputs on {timing['n_train']} training samples (validation: grown to the maximum neuron
+    count on the fit part; improved: the same for every k_sigma of its grid, summed; paper: the
+    paper's counts on the whole split), one thread. Per grid point of the improved model:
     {grid_times}. `eq5_query_us`:
     median of {EQ5_QUERIES} eq. 5 multi-start SLSQP solves ({params.starts} starts) in the same run;
     `speedup_ratio` = eq5_query_us / single_query_us.

@@ -1,0 +1,108 @@
+"""The compiled FK query: an FK model's feature map and fused LoLiMoT evaluated in C.
+
+``cablefk._fastfk`` (``src/cablefk/_fastfk.c``) is built by ``pip install`` wherever a C
+compiler is present; it computes exactly what :class:`cablefk.lolimot.FusedLoLiMoT` and
+:mod:`cablefk.features` compute in numpy (to ~1e-14 relative: its own vectorised ``exp``
+and summation order), for one sample or a batch, and releases the GIL so that a batch can
+be shared by threads. Without the extension every model falls back to the numpy path.
+
+- :data:`BACKEND` is ``"c"`` or ``"numpy"``: which path this process uses.
+- ``CABLEFK_NO_EXTENSION=1`` in the environment forces the numpy path (for comparisons).
+- ``CABLEFK_THREADS`` sets the default thread count of batch predictions (default 1, as
+  scikit-learn's ``n_jobs``; pass ``threads=`` to choose per call).
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Sequence
+from concurrent.futures import ThreadPoolExecutor
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+if TYPE_CHECKING:
+    from cablefk.features import FeatureMap
+    from cablefk.lolimot import FusedLoLiMoT
+
+FloatArray = NDArray[np.float64]
+
+try:
+    from cablefk import _fastfk
+except ImportError:  # built without a C compiler: the numpy path serves
+    _fastfk = None
+if os.environ.get("CABLEFK_NO_EXTENSION", "0") not in ("", "0"):
+    _fastfk = None
+
+#: Which FK query path this process uses: ``"c"`` (compiled) or ``"numpy"``.
+BACKEND = "numpy" if _fastfk is None else "c"
+
+#: Feature-map codes of the C kernel.
+MODES = {"lengths": 0, "trilateration": 1, "trilateration+lengths": 2}
+
+#: Rows below which a batch is not split across threads (thread start-up costs ~50 us).
+MIN_ROWS_PER_THREAD = 5000
+
+
+def build(fused: FusedLoLiMoT, features: FeatureMap | None = None, n_in: int | None = None,
+          name: str = "x") -> Any | None:
+    """The C kernel of ``fused`` behind ``features`` (None: the identity), or None without C.
+
+    Args:
+        fused: the fused LoLiMoT models.
+        features: the input transform in front of them (``None``: inputs are the features).
+        n_in: inputs per sample (cable lengths); needed with ``features``.
+        name: the input's name in the kernel's error messages.
+    """
+    if _fastfk is None:
+        return None
+    kind = "lengths" if features is None else features.kind
+    n = fused.n_features if features is None else int(n_in)
+    if kind == "lengths" and n != fused.n_features:
+        raise ValueError(f"n_in: {n} inputs feed {fused.n_features} features")
+    tri = np.zeros(0) if kind == "lengths" else features.tri.packed()
+    return _fastfk.Kernel(MODES[kind], n, tri, fused.offsets.astype(np.intc),
+                          np.ascontiguousarray(fused.centre.T),
+                          np.ascontiguousarray(-0.5 * fused.inv2.T),
+                          np.ascontiguousarray(fused.W.T), name)
+
+
+def default_threads() -> int:
+    """Threads of a batch prediction when none are given: ``CABLEFK_THREADS``, else 1."""
+    raw = os.environ.get("CABLEFK_THREADS", "1")
+    try:
+        threads = int(raw)
+    except ValueError:
+        raise ValueError(f"CABLEFK_THREADS: expected a positive integer, got {raw!r}") from None
+    if threads < 1:
+        raise ValueError(f"CABLEFK_THREADS: expected a positive integer, got {raw!r}")
+    return threads
+
+
+def _bounds(m: int, threads: int) -> Sequence[tuple[int, int]]:
+    edges = np.linspace(0, m, threads + 1).round().astype(int)
+    return list(zip(edges[:-1].tolist(), edges[1:].tolist(), strict=True))
+
+
+def batch(kernel: Any, X: FloatArray, threads: int | None = None) -> FloatArray:
+    """Outputs ``(m, n_out)`` of the C ``kernel`` for rows ``X`` (m, n_in), on ``threads``.
+
+    Rows are split into one contiguous block per thread; each block runs in C without the
+    GIL, so the threads run in parallel. The result does not depend on the thread count.
+    """
+    threads = default_threads() if threads is None else int(threads)
+    if threads < 1:
+        raise ValueError(f"threads: expected >= 1, got {threads}")
+    X = np.ascontiguousarray(X, dtype=np.float64)
+    out = np.empty((X.shape[0], kernel.n_out))
+    threads = min(threads, max(1, X.shape[0] // MIN_ROWS_PER_THREAD))
+    if threads == 1:
+        kernel.batch(X, out)
+        return out
+    with ThreadPoolExecutor(max_workers=threads) as pool:
+        jobs = [pool.submit(kernel.batch, X[a:b], out[a:b], a) for a, b in _bounds(len(X),
+                                                                                   threads)]
+        for job in jobs:
+            job.result()  # re-raises the first block's error (rows numbered globally)
+    return out
