@@ -158,3 +158,18 @@ def test_bad_thread_counts_and_kernel_arrays_are_refused(monkeypatch):
     with pytest.raises(ValueError, match="offset"):
         kernel._fastfk.Kernel(0, 4, np.zeros(0), np.array([0, 5, 5], dtype=np.intc),
                               fused.centre.T, fused.inv2.T, fused.W.T)
+
+
+def test_kernel_matches_a_direct_evaluation_of_eqs_7_to_11():
+    # eqs. 7-11 written out in numpy with the centred Gaussians and np.exp, inside the data
+    # and 3 extents beyond it (where the validities span hundreds of orders of magnitude).
+    rng = np.random.default_rng(0)
+    X = rng.uniform(0, 1, (2000, 1))
+    reg = LoLiMoTRegressor(n_neurons=12).fit(X, np.sin(6 * X[:, 0]))
+    fused = reg._fused
+    Z = np.linspace(-3, 4, 5001)[:, None]
+    logmu = -0.5 * np.sum(fused.inv2[None] * (Z[:, None, :] - fused.centre[None]) ** 2, axis=2)
+    mu = np.exp(logmu - logmu.max(axis=1, keepdims=True))
+    local = fused.W[:, 0] + Z @ fused.W[:, 1:].T
+    direct = np.sum(mu * local, axis=1) / np.sum(mu, axis=1)
+    np.testing.assert_allclose(reg.predict(Z), direct, rtol=1e-12, atol=1e-12)

@@ -13,7 +13,7 @@
  * far outside the data too (no 0/0 from underflow). Each output's neurons are padded to a
  * multiple of 8 with neurons of log-validity -1e300 (weight exactly 0), so that every loop
  * runs on whole 4-double vectors (GCC vector extensions: AVX2 where the CPU has it, two SSE2
- * halves elsewhere); exp is fexp4 below (Taylor series after range reduction, < 2 ulp).
+ * halves elsewhere); exp is fexp4 below (Taylor series after range reduction, ~1 ulp).
  * Non-finite features raise ValueError; the batch releases the GIL so that Python threads
  * can share rows.
  */
@@ -83,8 +83,7 @@ static inline v4d fexp4(v4d x)
     v4d kd = x * 1.4426950408889634 + magic;
     v4d n = kd - magic;
     v4d r = (x - n * 0.6931471803691238) - n * 1.9082149292705877e-10; /* |r| <= ln2 / 2 */
-    v4d s = splat(1.0 / 6227020800.0); /* Taylor series to r^13: truncation < 1e-17 */
-    s = s * r + 1.0 / 479001600.0;
+    v4d s = splat(1.0 / 479001600.0); /* Taylor series to r^12: truncation < 2e-16 */
     s = s * r + 1.0 / 39916800.0;
     s = s * r + 1.0 / 3628800.0;
     s = s * r + 1.0 / 362880.0;
@@ -128,7 +127,7 @@ static void features(const Kernel *k, const double *L, double *f)
         memcpy(f + 3, L, (size_t)n * sizeof(double));
 }
 
-/* Outputs of one sample. buf: 2 Kp doubles of scratch. Returns 0; -1 for non-finite input;
+/* Outputs of one sample. buf: 3 Kp doubles of scratch. Returns 0; -1 for non-finite input;
  * -2 when every validity of an output overflows (input absurdly far from the data). */
 CABLEFK_CLONES
 static int eval_one(const Kernel *k, const double *L, double *out, double *buf)
@@ -139,7 +138,7 @@ static int eval_one(const Kernel *k, const double *L, double *out, double *buf)
     for (int i = 0; i < p; i++)
         if (!isfinite(f[i]))
             return -1;
-    double *logmu = buf, *y = buf + Kp;
+    double *logmu = buf, *y = buf + Kp, *shift = buf + 2 * Kp;
     for (int o = 0; o < k->n_out; o++) {
         const int a = k->offset[o], z = k->offset[o + 1];
         v4d top = splat(-INFINITY);
@@ -168,9 +167,20 @@ static int eval_one(const Kernel *k, const double *L, double *out, double *buf)
             t = top[l] > t ? top[l] : t;
         if (!(t > -INFINITY))
             return -2;
+        for (int j = a; j < z; j++)
+            shift[j] = t;
+    }
+    /* One flat loop over all neurons: no dependency between iterations, so the long exp
+     * chains of consecutive vectors overlap. */
+    for (int j = 0; j < Kp; j += LANES) {
+        const v4d e = fexp4(load4(logmu + j) - load4(shift + j));
+        memcpy(logmu + j, &e, sizeof e);
+    }
+    for (int o = 0; o < k->n_out; o++) {
+        const int a = k->offset[o], z = k->offset[o + 1];
         v4d den0 = splat(0.0), num0 = splat(0.0), den1 = splat(0.0), num1 = splat(0.0);
         for (int j = a; j < z; j += BLOCK) {
-            const v4d e0 = fexp4(load4(logmu + j) - t), e1 = fexp4(load4(logmu + j + LANES) - t);
+            const v4d e0 = load4(logmu + j), e1 = load4(logmu + j + LANES);
             den0 += e0;
             den1 += e1;
             num0 += e0 * load4(y + j);
@@ -371,9 +381,9 @@ static PyObject *Kernel_one(Kernel *self, PyObject *arg)
     }
     npy_intp dim = self->n_out;
     PyObject *out = PyArray_SimpleNew(1, &dim, NPY_DOUBLE);
-    double stack[2 * STACK_NEURONS], *buf = stack;
+    double stack[3 * STACK_NEURONS], *buf = stack;
     if (out == NULL || (self->Kp > STACK_NEURONS &&
-                        (buf = PyMem_Malloc(2 * (size_t)self->Kp * sizeof(double))) == NULL)) {
+                        (buf = PyMem_Malloc(3 * (size_t)self->Kp * sizeof(double))) == NULL)) {
         Py_DECREF(L);
         Py_XDECREF(out);
         return out == NULL ? NULL : PyErr_NoMemory();
@@ -406,7 +416,7 @@ static PyObject *Kernel_batch(Kernel *self, PyObject *args)
     const npy_intp m = PyArray_DIM((PyArrayObject *)L, 0);
     const double *Ld = PyArray_DATA((PyArrayObject *)L);
     double *Od = PyArray_DATA((PyArrayObject *)out);
-    double *buf = PyMem_RawMalloc(2 * (size_t)self->Kp * sizeof(double));
+    double *buf = PyMem_RawMalloc(3 * (size_t)self->Kp * sizeof(double));
     if (buf == NULL)
         return PyErr_NoMemory();
     npy_intp bad = -1;
