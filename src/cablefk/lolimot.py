@@ -21,7 +21,9 @@ prediction is updated as ``(num - mu_p y_p + mu_a y_a + mu_b y_b) / (den - mu_p 
 mu_b)`` in O(N) instead of being recomputed. Prediction folds the input normalisation and
 the Gaussians into one quadratic form: ``log mu = Q @ [u^2, 1, u]``, so any number of
 models sharing one input (the six outputs of the FK model) is evaluated with a handful of
-fused numpy operations (:class:`FusedLoLiMoT`).
+fused numpy operations (:class:`FusedLoLiMoT`). Where the C extension is built, the same
+sums run compiled instead (:mod:`cablefk.kernel`: centred Gaussians, each output shifted by
+its largest log-validity), about ten times faster.
 """
 
 from __future__ import annotations
@@ -465,7 +467,9 @@ class FusedLoLiMoT:
     as a quadratic form in ``z = [x^2, 1, x]`` (original input units, normalisation
     folded in), so one sample costs a few numpy calls whatever the number of models:
     ``e = exp(Q @ z)``, ``t = BT @ e`` (per-model sums of ``mu`` and ``mu * w``), and
-    ``y = ([1, x] @ S) / den``.
+    ``y = ([1, x] @ S) / den``. Where the C extension is built, :meth:`predict_one` and
+    :meth:`predict` use the compiled kernel of :mod:`cablefk.kernel` instead (built from
+    ``centre``, ``inv2``, ``W`` and ``offsets``); :meth:`predict_numpy` stays the numpy path.
 
     Args:
         models: fitted :class:`LoLiMoTRegressor` instances with the same ``n_features_in_``.

@@ -45,7 +45,7 @@ def main() -> None:
         rows.append({"model": name if name != "controller" else f"controller ({model.label})",
                      "features": model.features, "neurons_total": sum(model.neurons.values()),
                      "backend": kernel.BACKEND, "single_query_us": single,
-                     "batch_per_s_1_thread": batch[1], "batch_threads": threads,
+                     "batch_1_thread_per_s": batch[1], "batch_threads": threads,
                      "batch_per_s": batch[threads], "train_s": fit_s, "eq5_query_us": eq5_us,
                      "speedup_ratio": eq5_us / single})
     table = pd.DataFrame(rows)
@@ -57,7 +57,7 @@ def main() -> None:
     fallback. `single_query_us`: median of {sm.params.baselines['timing_repeats']} one-sample
     `FKModel.predict` calls (all 6 outputs, in-process). `batch_per_s`: samples per second of one
     batched call on >= 200,000 rows split over `batch_threads` threads (this rule's Snakemake
-    threads); `batch_per_s_1_thread` the same call on one thread. `train_s`: wall time to fit
+    threads); `batch_1_thread_per_s` the same call on one thread. `train_s`: wall time to fit
     all 6 outputs on {timing['n_train']} training samples (validation: grown to the maximum neuron
     count on the fit part; improved: the same for every k_sigma of its grid, summed; paper: the
     paper's counts on the whole split), one thread. Per grid point of the improved model:
