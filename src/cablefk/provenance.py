@@ -33,14 +33,21 @@ def config_hash(config: Mapping[str, Any]) -> str:
     return hashlib.sha256(json.dumps(config, sort_keys=True).encode()).hexdigest()
 
 
+#: The pipeline's own committed outputs: a run rewrites them, so they do not make it dirty.
+OUTPUT_DIRS = ("figures", "reports")
+
+
 def git_commit(repo: str | Path) -> dict[str, Any]:
-    """The commit of ``repo`` and whether its tracked files differ from it."""
+    """The commit of ``repo`` and whether its tracked files, outside the pipeline's own
+    outputs (:data:`OUTPUT_DIRS`), differ from it: ``dirty`` false means the code and config
+    that made the outputs are exactly that commit."""
     def git(*args: str) -> str:
         return subprocess.run(["git", "-C", str(repo), *args], capture_output=True, text=True,
                               check=True).stdout.strip()
     try:
         return {"commit": git("rev-parse", "HEAD"),
-                "dirty": bool(git("status", "--porcelain", "--untracked-files=no"))}
+                "dirty": bool(git("status", "--porcelain", "--untracked-files=no", "--", ".",
+                                  *(f":(exclude){d}" for d in OUTPUT_DIRS)))}
     except (subprocess.CalledProcessError, FileNotFoundError):
         return {"commit": None, "dirty": None}
 
