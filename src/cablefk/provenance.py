@@ -33,8 +33,9 @@ def config_hash(config: Mapping[str, Any]) -> str:
     return hashlib.sha256(json.dumps(config, sort_keys=True).encode()).hexdigest()
 
 
-#: The pipeline's own committed outputs: a run rewrites them, so they do not make it dirty.
-OUTPUT_DIRS = ("figures", "reports")
+#: The pipeline's own committed outputs (and the README, whose headline block `make
+#: reproduce` splices in): a run rewrites them, so they do not make it dirty.
+OUTPUT_DIRS = ("figures", "reports", "README.md")
 
 
 def git_commit(repo: str | Path) -> dict[str, Any]:
