@@ -21,17 +21,16 @@ $(STAMP): pyproject.toml setup.py requirements.lock src/cablefk/_fastfk.c
 	touch $(STAMP)
 
 # A run that starts without results/ is a full rebuild: its wall time goes into
-# reports/provenance.json (a partial rerun keeps the last full rebuild's figure). The README's
-# headline table is then refreshed from reports/headline.md, and the HTML report built
-# (reports/report.html, git-ignored: it bundles the committed figures, ~8 MB).
+# reports/full_rebuild.json (a file of its own, so partial reruns, by make or by snakemake
+# directly, never lose it). The README's headline table is then refreshed from
+# reports/headline.md, and the HTML report built (reports/report.html, git-ignored: it
+# bundles the committed figures, ~8 MB).
 reproduce: $(STAMP)
 	@full=1; force=--forceall; [ -d results ] && full=0 && force=; started=$$($(BIN)/python -c 'import time; print(time.time())'); \
-	prev=$$(mktemp); cp reports/provenance.json $$prev 2>/dev/null || true; \
 	$(BIN)/snakemake --workflow-profile workflow/profiles/default --cores $(CORES) --configfile config.yaml $$force && \
-	$(BIN)/python -m cablefk.provenance stamp reports/provenance.json --started $$started --full $$full --previous $$prev && \
+	{ [ $$full = 0 ] || $(BIN)/python -m cablefk.provenance full-rebuild reports/full_rebuild.json --started $$started; } && \
 	$(BIN)/python -m cablefk.readme README.md headline=reports/headline.md && \
-	$(BIN)/snakemake --cores 1 --configfile config.yaml --report reports/report.html; \
-	status=$$?; rm -f $$prev; exit $$status
+	$(BIN)/snakemake --cores 1 --configfile config.yaml --report reports/report.html
 
 test: $(STAMP)
 	$(BIN)/ruff check src tests workflow

@@ -1,9 +1,11 @@
-"""Provenance: config hash is canonical, benchmark walls are read, the rebuild stamp is kept."""
+"""Provenance: config hash is canonical, benchmark walls are read, the full rebuild is recorded."""
 
 from __future__ import annotations
 
 import json
 import time
+
+import pytest
 
 from cablefk import provenance
 
@@ -25,14 +27,19 @@ def test_collect_reads_benchmark_files(tmp_path):
     assert len(record["git"]["commit"]) == 40
 
 
-def test_stamp_full_then_partial_keeps_the_full_rebuild_time(tmp_path):
-    path = tmp_path / "provenance.json"
-    path.write_text(json.dumps({"rules": {}}))
-    provenance.stamp(path, started=time.time() - 42.0, full=True, previous=None)
-    full = json.loads(path.read_text())["full_rebuild_wall_s"]
-    assert 41.0 <= full <= 60.0
-    previous = tmp_path / "previous.json"
-    previous.write_text(path.read_text())
-    path.write_text(json.dumps({"rules": {"new": 1}}))  # a partial rerun rewrote the file
-    provenance.stamp(path, started=time.time(), full=False, previous=previous)
-    assert json.loads(path.read_text())["full_rebuild_wall_s"] == full
+def test_full_rebuild_record_has_the_wall_time_and_commit(tmp_path):
+    path = tmp_path / "full_rebuild.json"
+    provenance.record_full_rebuild(path, started=time.time() - 42.0, repo=REPO)
+    record = json.loads(path.read_text())
+    assert 41.0 <= record["full_rebuild_wall_s"] <= 60.0
+    assert len(record["git"]["commit"]) == 40 and record["cpus"] >= 1
+    with pytest.raises(ValueError, match="started"):
+        provenance.record_full_rebuild(path, started=time.time() + 100.0, repo=REPO)
+    assert json.loads(path.read_text()) == record  # a refused call leaves the file alone
+
+
+def test_make_reproduce_records_the_full_rebuild_outside_the_snakemake_outputs():
+    makefile = (REPO / "Makefile").read_text()
+    assert "cablefk.provenance full-rebuild reports/full_rebuild.json" in makefile
+    smk = "".join(p.read_text() for p in (REPO / "workflow" / "rules").glob("*.smk"))
+    assert "full_rebuild.json" not in smk  # never a rule output: snakemake would delete it

@@ -102,38 +102,34 @@ def collect(config: Mapping[str, Any], benchmark_files: Iterable[str | Path],
     }
 
 
-def stamp(path: str | Path, started: float, full: bool, previous: str | Path | None) -> None:
-    """Add ``full_rebuild_wall_s`` to the provenance file after a run.
+def record_full_rebuild(path: str | Path, started: float, repo: str | Path = ".") -> None:
+    """Write the wall time of a run that started from nothing (no ``results/``) to ``path``.
+
+    ``make reproduce`` calls this after a full rebuild only; it is a file of its own
+    (``reports/full_rebuild.json``), not part of the Snakemake output ``provenance.json``,
+    so rebuilding one target with ``snakemake`` never loses it.
 
     Args:
-        path: ``reports/provenance.json``.
+        path: the JSON file to write (``full_rebuild_wall_s``, ``date``, ``git``, ``cpus``).
         started: the run's start, seconds since the epoch.
-        full: True when the run started from nothing (no ``results/``).
-        previous: a copy of the provenance file from before the run, whose full-rebuild
-            time is kept when this run was partial.
+        repo: the repository whose commit is recorded.
     """
-    record = json.loads(Path(path).read_text())
-    if full:
-        record["full_rebuild_wall_s"] = round(time.time() - started, 1)
-        record["full_rebuild_date"] = time.strftime("%Y-%m-%d", time.gmtime())
-    elif previous and Path(previous).is_file() and Path(previous).stat().st_size:
-        old = json.loads(Path(previous).read_text())
-        for key in ("full_rebuild_wall_s", "full_rebuild_date"):
-            if key in old:
-                record[key] = old[key]
-    io.write_json(record, path)
+    wall = time.time() - started
+    if not 0 < wall < 30 * 86400:
+        raise ValueError(f"started: {started} is not a start time of this run (epoch seconds)")
+    io.write_json({"full_rebuild_wall_s": round(wall, 1),
+                   "date": time.strftime("%Y-%m-%d", time.gmtime()), "git": git_commit(repo),
+                   "cpus": os.cpu_count()}, path)
 
 
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(prog="python -m cablefk.provenance")
     sub = parser.add_subparsers(dest="command", required=True)
-    st = sub.add_parser("stamp", help="add the full-rebuild wall time to a provenance file")
+    st = sub.add_parser("full-rebuild", help="record the wall time of a run from nothing")
     st.add_argument("path")
     st.add_argument("--started", type=float, required=True, help="start time, epoch seconds")
-    st.add_argument("--full", type=int, choices=(0, 1), required=True)
-    st.add_argument("--previous", default=None)
     args = parser.parse_args(argv)
-    stamp(args.path, args.started, bool(args.full), args.previous)
+    record_full_rebuild(args.path, args.started)
 
 
 if __name__ == "__main__":
