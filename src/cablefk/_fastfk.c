@@ -36,6 +36,7 @@
 #define LANES 4
 #define BLOCK (2 * LANES) /* neurons per step; each output is padded to a multiple */
 #define STACK_NEURONS 1024
+#define MAX_IN 64 /* cable lengths per sample; features are at most MAX_IN + 3 */
 #define PAD_LOGMU (-1e300)
 
 typedef double v4d __attribute__((vector_size(32)));
@@ -132,7 +133,7 @@ static void features(const Kernel *k, const double *L, double *f)
 CABLEFK_CLONES
 static int eval_one(const Kernel *k, const double *L, double *out, double *buf)
 {
-    double f[64 + 3];
+    double f[MAX_IN + 3];
     const int p = k->p, Kp = k->Kp;
     features(k, L, f);
     for (int i = 0; i < p; i++)
@@ -299,8 +300,8 @@ static int Kernel_init(Kernel *self, PyObject *args, PyObject *kwds)
         PyErr_SetString(PyExc_RuntimeError, "Kernel: already initialised");
         return -1;
     }
-    if (mode < 0 || mode > 2 || n_in < 1 || n_in > 64) {
-        PyErr_SetString(PyExc_ValueError, "mode must be 0, 1 or 2 and n_in in 1..64");
+    if (mode < 0 || mode > 2 || n_in < 1 || n_in > MAX_IN) {
+        PyErr_Format(PyExc_ValueError, "mode must be 0, 1 or 2 and n_in in 1..%d", MAX_IN);
         return -1;
     }
     self->mode = mode;

@@ -88,6 +88,9 @@ class FKModel:
         """Install the six fitted regressors and build their fused and compiled queries."""
         self.models = models
         self._fused = FusedLoLiMoT(models)
+        self._build_query()
+
+    def _build_query(self) -> None:
         self._query = _kernel.build(self._fused, self._transform, self._n_lengths, name="L")
 
     def __getstate__(self) -> dict[str, Any]:
@@ -98,7 +101,7 @@ class FKModel:
     def __setstate__(self, state: dict[str, Any]) -> None:
         self.__dict__.update(state)
         if self.models:
-            self._query = _kernel.build(self._fused, self._transform, self._n_lengths, name="L")
+            self._build_query()
 
     @property
     def n_cables(self) -> int | None:

@@ -35,12 +35,12 @@ def config_hash(config: Mapping[str, Any]) -> str:
 
 #: The pipeline's own committed outputs (and the README, whose headline block `make
 #: reproduce` splices in): a run rewrites them, so they do not make it dirty.
-OUTPUT_DIRS = ("figures", "reports", "README.md")
+OUTPUT_PATHS = ("figures", "reports", "README.md")
 
 
 def git_commit(repo: str | Path) -> dict[str, Any]:
     """The commit of ``repo`` and whether its tracked files, outside the pipeline's own
-    outputs (:data:`OUTPUT_DIRS`), differ from it: ``dirty`` false means the code and config
+    outputs (:data:`OUTPUT_PATHS`), differ from it: ``dirty`` false means the code and config
     that made the outputs are exactly that commit."""
     def git(*args: str) -> str:
         return subprocess.run(["git", "-C", str(repo), *args], capture_output=True, text=True,
@@ -48,7 +48,7 @@ def git_commit(repo: str | Path) -> dict[str, Any]:
     try:
         return {"commit": git("rev-parse", "HEAD"),
                 "dirty": bool(git("status", "--porcelain", "--untracked-files=no", "--", ".",
-                                  *(f":(exclude){d}" for d in OUTPUT_DIRS)))}
+                                  *(f":(exclude){d}" for d in OUTPUT_PATHS)))}
     except (subprocess.CalledProcessError, FileNotFoundError):
         return {"commit": None, "dirty": None}
 
