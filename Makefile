@@ -11,9 +11,9 @@ venv: $(STAMP)
 
 # Exact pins come from requirements.lock; the package itself is installed without
 # resolving dependencies again, so nothing outside the lock can sneak in. The install
-# compiles the FK query kernel (src/cablefk/_fastfk.c, see setup.py), so a change to it
+# compiles the FK query kernel (src/cablefk/learn/_fastfk.c, see setup.py), so a change to it
 # reinstalls too.
-$(STAMP): pyproject.toml setup.py requirements.lock src/cablefk/_fastfk.c
+$(STAMP): pyproject.toml setup.py requirements.lock src/cablefk/learn/_fastfk.c
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --progress-bar off --upgrade "pip==26.3"
 	$(BIN)/python -m pip install --quiet --progress-bar off -r requirements.lock
@@ -28,8 +28,8 @@ $(STAMP): pyproject.toml setup.py requirements.lock src/cablefk/_fastfk.c
 reproduce: $(STAMP)
 	@full=1; force=--forceall; [ -d results ] && full=0 && force=; started=$$($(BIN)/python -c 'import time; print(time.time())'); \
 	$(BIN)/snakemake --workflow-profile workflow/profiles/default --cores $(CORES) --configfile config.yaml $$force && \
-	{ [ $$full = 0 ] || $(BIN)/python -m cablefk.provenance full-rebuild reports/full_rebuild.json --started $$started; } && \
-	$(BIN)/python -m cablefk.readme README.md headline=reports/headline.md && \
+	{ [ $$full = 0 ] || $(BIN)/python -m cablefk.report.provenance full-rebuild reports/full_rebuild.json --started $$started; } && \
+	$(BIN)/python -m cablefk.report.readme README.md headline=reports/headline.md && \
 	$(BIN)/snakemake --cores 1 --configfile config.yaml --report reports/report.html
 
 test: $(STAMP)

@@ -29,14 +29,14 @@ robot:
   inertia: [0.008, 0.008, 0.005]   # Ixx, Iyy, Izz about the centre of mass, kg m^2
   gravity: 9.81         # m/s^2, along -z
 
-sweeps:                 # IK layer sweeps (cablefk.sweeps): commanded COM at zero angles, IK lengths
+sweeps:                 # IK layer sweeps (cablefk.data.sweeps): commanded COM at zero angles, IK lengths
   x: [-0.10, 0.10]      # m, commanded x range of every layer (anchors at x = +-0.13)
   y: [-0.20, 0.20]      # m, commanded y range (anchors at y = +-0.24)
   z: [-0.04, 0.22]      # m, lowest and highest layer (anchors at z = 0.26, the EE hangs below)
   spacing: [0.005, 0.005, 0.010]  # m, largest spacing between lines (x), along a line (y), between layers (z)
   line_axis: y          # lines run back and forth along y (the long side), stepping in x
 
-sim:                    # MuJoCo model and settling (cablefk.sim; its docstring explains each part)
+sim:                    # MuJoCo model and settling (cablefk.physics.sim; its docstring explains each part)
   timestep: 0.004       # s, MuJoCo time step (also of the fictitious-mass settling model)
   integrator: implicitfast  # MuJoCo integrator; damping is integrated implicitly
   tendon_timeconst: 0.008   # s, tendon-limit solref time constant (MuJoCo needs >= 2 x timestep)
@@ -66,12 +66,12 @@ sim:                    # MuJoCo model and settling (cablefk.sim; its docstring 
   benchmark:            # reports/performance_settle.csv
     samples: 200        # count, consecutive sweep samples from the middle of the middle layer
 
-dataset:                # the settled dataset (cablefk.dataset), results/dataset.parquet
+dataset:                # the settled dataset (cablefk.data.shards), results/dataset.parquet
   shards: 8             # count, Snakemake jobs the sweeps are split into (whole layers each)
   n_train: 35000        # count, kept samples in the train split (paper: "fewer than 35 thousand")
   n_test: 18000         # count, kept samples in the test split (paper: "about 18 thousand")
 
-statics:                # equilibrium solvers (cablefk.statics): eq. 5 multi-start SLSQP, SOCPs
+statics:                # equilibrium solvers (cablefk.physics.statics): eq. 5 multi-start SLSQP, SOCPs
   starts: 16            # SLSQP starts per eq. 5 query (first level, the rest random), count
   start_angle_deg: 45   # random start angles uniform in +-this, deg (the paper's workspace)
   angle_bound_deg: null # eq. 5 bound on |alpha|,|beta|,|gamma|, deg; null = unbounded (physical rest pose)
@@ -88,7 +88,7 @@ statics:                # equilibrium solvers (cablefk.statics): eq. 5 multi-sta
     tol_feas: 1.0e-12     # primal/dual feasibility, m
     max_iter: 200         # interior-point iterations, count
 
-lolimot:                # LoLiMoT FK models (cablefk.lolimot, cablefk.fk), docs/PAPER.md sec. 3
+lolimot:                # LoLiMoT FK models (cablefk.learn.lolimot, cablefk.learn.fk), docs/PAPER.md sec. 3
   k_sigma: 0.4          # validity width: sigma = k_sigma * rectangle extent per input, dimensionless (Nelles's toolbox default)
   min_samples_leaf: null  # fewest training samples in a new rectangle, count; null = inputs + 1
   ridge: 1.0e-10        # Tikhonov factor on local slopes, relative to the LLM's validity weight, dimensionless

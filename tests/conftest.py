@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import yaml
 
-from cablefk.robot import Robot
+from cablefk.model.robot import Robot
 
 REPO = Path(__file__).resolve().parents[1]
 

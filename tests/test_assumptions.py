@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 import yaml
 
-from cablefk import assumptions
+from cablefk.report import assumptions
 
 from .conftest import REPO, load_repo_config
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from cablefk import baselines as bl
+from cablefk.learn import baselines as bl
 
 from .test_fk import synthetic_dataset
 

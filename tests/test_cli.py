@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from cablefk.cli import format_pose, main
-from cablefk.fk import FKModel
+from cablefk.learn.fk import FKModel
 
 from .test_fk import synthetic_dataset
 

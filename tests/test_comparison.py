@@ -7,7 +7,7 @@ import math
 import pandas as pd
 import pytest
 
-from cablefk import comparison
+from cablefk.report import comparison
 
 
 @pytest.fixture

@@ -7,8 +7,8 @@ import copy
 import pytest
 import yaml
 
-from cablefk import config
-from cablefk.robot import Robot
+from cablefk.model import config
+from cablefk.model.robot import Robot
 
 from .conftest import REPO, load_repo_config
 

@@ -15,7 +15,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.optimize import minimize
 
-from cablefk.control import (
+from cablefk.control.loop import (
     ControlParams,
     LengthCheck,
     PDController,
@@ -26,7 +26,7 @@ from cablefk.control import (
     training_region,
     zero_angle_lengths,
 )
-from cablefk.helix import Helix, PathOutsideWorkspace
+from cablefk.control.path import Helix, PathOutsideWorkspace
 
 from .conftest import ROBOTS, paper_robot
 

@@ -1,4 +1,4 @@
-"""cablefk.dataset: shards of settled sweeps, merged, split, summarised (smoke config)."""
+"""cablefk.data.shards: shards of settled sweeps, merged, split, summarised (smoke config)."""
 
 from __future__ import annotations
 
@@ -7,8 +7,9 @@ import pandas as pd
 import pytest
 import yaml
 
-from cablefk import dataset, sim, sweeps
-from cablefk.robot import Robot
+from cablefk.data import dataset, shards, sweeps
+from cablefk.model.robot import Robot
+from cablefk.physics import sim
 
 from .conftest import REPO, load_repo_config
 
@@ -36,13 +37,13 @@ def smoke():
     robot = Robot.from_config(cfg["robot"])
     sweep_params = sweeps.SweepParams.from_config(cfg["sweeps"])
     sim_params = sim.SimParams.from_config(cfg["sim"])
-    params = dataset.DatasetParams.from_config(cfg["dataset"])
-    shards = [dataset.settle_sweeps(robot, sweep_params, sim_params,
-                                    dataset.shard_sweeps(sweep_params.n_sweeps, params.shards, k))
+    params = shards.DatasetParams.from_config(cfg["dataset"])
+    parts = [shards.settle_sweeps(robot, sweep_params, sim_params,
+                                    shards.shard_sweeps(sweep_params.n_sweeps, params.shards, k))
               for k in range(params.shards)]
-    merged = dataset.assign_split(dataset.merge_shards(shards), params, cfg["seed"],
+    merged = shards.assign_split(shards.merge_shards(parts), params, cfg["seed"],
                                   cfg["angle_limit_deg"])
-    return cfg, robot, sweep_params, sim_params, params, shards, merged
+    return cfg, robot, sweep_params, sim_params, params, parts, merged
 
 
 def test_smoke_dataset_has_the_documented_columns_and_split(smoke):
@@ -62,26 +63,26 @@ def test_smoke_dataset_has_the_documented_columns_and_split(smoke):
 
 
 def test_results_do_not_depend_on_the_shard_count(smoke):
-    _, robot, sweep_params, sim_params, _, shards, _ = smoke
-    whole = dataset.settle_sweeps(robot, sweep_params, sim_params, range(sweep_params.n_sweeps))
-    pd.testing.assert_frame_equal(dataset.merge_shards(shards), whole, check_exact=True)
+    _, robot, sweep_params, sim_params, _, parts, _ = smoke
+    whole = shards.settle_sweeps(robot, sweep_params, sim_params, range(sweep_params.n_sweeps))
+    pd.testing.assert_frame_equal(shards.merge_shards(parts), whole, check_exact=True)
 
 
 def test_split_is_seeded_and_reproducible(smoke):
-    cfg, _, _, _, params, shards, df = smoke
-    again = dataset.assign_split(dataset.merge_shards(shards), params, cfg["seed"],
+    cfg, _, _, _, params, parts, df = smoke
+    again = shards.assign_split(shards.merge_shards(parts), params, cfg["seed"],
                                  cfg["angle_limit_deg"])
     assert again["split"].tolist() == df["split"].tolist()
-    other = dataset.assign_split(dataset.merge_shards(shards), params, cfg["seed"] + 1,
+    other = shards.assign_split(shards.merge_shards(parts), params, cfg["seed"] + 1,
                                  cfg["angle_limit_deg"])
     assert other["split"].tolist() != df["split"].tolist()
 
 
 def test_too_few_kept_samples_is_an_error_naming_the_keys(smoke):
-    cfg, _, _, _, _, shards, _ = smoke
-    greedy = dataset.DatasetParams(shards=2, n_train=10_000, n_test=10)
+    cfg, _, _, _, _, parts, _ = smoke
+    greedy = shards.DatasetParams(shards=2, n_train=10_000, n_test=10)
     with pytest.raises(ValueError, match="dataset.n_train"):
-        dataset.assign_split(dataset.merge_shards(shards), greedy, cfg["seed"], 45)
+        shards.assign_split(shards.merge_shards(parts), greedy, cfg["seed"], 45)
 
 
 def test_summary_counts_add_up(smoke):
@@ -101,7 +102,7 @@ def test_summary_counts_add_up(smoke):
 def test_parquet_is_written_atomically(tmp_path, smoke):
     df = smoke[-1]
     target = tmp_path / "dataset.parquet"
-    dataset.write_parquet(df, target)
+    shards.write_parquet(df, target)
     pd.testing.assert_frame_equal(pd.read_parquet(target), df)
 
     class Boom(Exception):
@@ -110,16 +111,16 @@ def test_parquet_is_written_atomically(tmp_path, smoke):
     bad = df.copy()
     bad["converged"] = [Boom() for _ in range(len(bad))]  # pyarrow cannot write this
     with pytest.raises(Exception):  # noqa: B017 (pyarrow's own error type)
-        dataset.write_parquet(bad, tmp_path / "partial.parquet")
+        shards.write_parquet(bad, tmp_path / "partial.parquet")
     assert not (tmp_path / "partial.parquet").exists()
     assert [p.name for p in tmp_path.iterdir()] == ["dataset.parquet"]
 
 
 def test_shard_sweeps_partition_the_layers():
-    parts = [dataset.shard_sweeps(27, 8, k) for k in range(8)]
+    parts = [shards.shard_sweeps(27, 8, k) for k in range(8)]
     assert np.array_equal(np.concatenate(parts), np.arange(27))
     assert max(map(len, parts)) - min(map(len, parts)) <= 1
     with pytest.raises(ValueError, match="shard"):
-        dataset.shard_sweeps(27, 8, 8)
+        shards.shard_sweeps(27, 8, 8)
     with pytest.raises(ValueError, match="dataset.shards"):
-        dataset.DatasetParams(shards=0, n_train=1, n_test=1)
+        shards.DatasetParams(shards=0, n_train=1, n_test=1)

@@ -6,9 +6,10 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from cablefk.control import ControlParams, MujocoPlant, track, zero_angle_lengths
-from cablefk.emulated import IMPERFECTIONS, EmulatedPlant, Imperfections, true_robot
-from cablefk.helix import Helix
+from cablefk.control.emulated import IMPERFECTIONS, EmulatedPlant, Imperfections, true_robot
+from cablefk.control.loop import ControlParams, track, zero_angle_lengths
+from cablefk.control.path import Helix
+from cablefk.control.plant import MujocoPlant
 
 from .conftest import paper_robot
 
@@ -100,7 +101,7 @@ def test_each_imperfection_changes_the_run_and_stays_stable(name):
 
 def trilaterate(robot):
     """A stand-in FK model: the zero-angle position whose IK lengths are the measured ones."""
-    from cablefk.features import zero_angle_position
+    from cablefk.learn.features import zero_angle_position
 
     return lambda lengths: np.r_[zero_angle_position(robot, lengths), 0.0, 0.0, 0.0]
 

@@ -10,16 +10,16 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from cablefk.features import Trilateration, make_features, zero_angle_position
-from cablefk.fk import (
+from cablefk.data.dataset import dataset_arrays
+from cablefk.learn.features import Trilateration, make_features, zero_angle_position
+from cablefk.learn.fk import (
     OUTPUTS,
     FKModel,
-    dataset_arrays,
     error_stats,
     train_models,
     validation_split,
 )
-from cablefk.robot import Robot
+from cablefk.model.robot import Robot
 
 from .conftest import ROBOTS, paper_robot
 
@@ -181,7 +181,7 @@ def test_dataset_arrays_keeps_converged_samples_within_the_angle_limit():
                        "alpha": [0.1, 0.2, 1.2, 0.0], "beta": 0.0, "gamma": 0.0,
                        "converged": [True, False, True, True],
                        "split": ["train", "train", "train", "test"]})
-    L, P = dataset_arrays(df, "train", angle_limit=np.pi / 4)
+    L, P = dataset_arrays(df, "train", angle_limit_deg=45)
     np.testing.assert_array_equal(L, [[0.3, 0.4]])
     np.testing.assert_array_equal(P[:, 0], [0.0])
     assert len(dataset_arrays(df)[0]) == 3

@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from cablefk.helix import Helix, PathOutsideWorkspace, check_path, holding_tensions
+from cablefk.control.path import Helix, PathOutsideWorkspace, check_path, holding_tensions
 
 
 def test_position_is_eq_h_with_offset():

@@ -1,4 +1,4 @@
-"""The compiled FK query (cablefk.kernel, src/cablefk/_fastfk.c) against the numpy path."""
+"""The compiled FK query (cablefk.learn.kernel, learn/_fastfk.c) against the numpy path."""
 
 from __future__ import annotations
 
@@ -11,10 +11,10 @@ import sys
 import numpy as np
 import pytest
 
-from cablefk import kernel
-from cablefk.features import FEATURE_SETS
-from cablefk.fk import FKModel
-from cablefk.lolimot import LoLiMoTRegressor
+from cablefk.learn import kernel
+from cablefk.learn.features import FEATURE_SETS
+from cablefk.learn.fk import FKModel
+from cablefk.learn.lolimot import LoLiMoTRegressor
 
 from .conftest import ROBOTS
 
@@ -25,7 +25,7 @@ pytestmark = pytest.mark.skipif(
 
 def test_the_extension_is_built():
     # The speed goals of reports/performance.csv depend on it: `make venv` compiles it.
-    assert kernel.BACKEND == "c", "cablefk._fastfk did not build: reinstall with a C compiler"
+    assert kernel.BACKEND == "c", "cablefk.learn._fastfk did not build: reinstall with a C compiler"
 
 
 def _dataset(robot, n: int, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
@@ -134,7 +134,8 @@ def test_numpy_fallback_gives_the_same_poses(tmp_path):
     path = tmp_path / "fk.json"
     model.save(path)
     np.save(tmp_path / "L.npy", L[:100])
-    code = ("import numpy as np; from cablefk import kernel; from cablefk.fk import FKModel; "
+    code = ("import numpy as np; from cablefk.learn import kernel; "
+            "from cablefk.learn.fk import FKModel; "
             f"m = FKModel.load({str(path)!r}); L = np.load({str(tmp_path / 'L.npy')!r}); "
             "assert kernel.BACKEND == 'numpy' and m._query is None; "
             f"np.save({str(tmp_path / 'out.npy')!r}, np.array([m.predict(x) for x in L]))")

@@ -10,7 +10,7 @@ from sklearn.base import clone
 from sklearn.exceptions import NotFittedError
 from sklearn.utils.estimator_checks import parametrize_with_checks
 
-from cablefk.lolimot import FusedLoLiMoT, LoLiMoTRegressor
+from cablefk.learn.lolimot import FusedLoLiMoT, LoLiMoTRegressor
 
 
 def _rng(seed: int = 0) -> np.random.Generator:

@@ -7,7 +7,7 @@ import time
 
 import pytest
 
-from cablefk import provenance
+from cablefk.report import provenance
 
 from .conftest import REPO
 
@@ -40,6 +40,6 @@ def test_full_rebuild_record_has_the_wall_time_and_commit(tmp_path):
 
 def test_make_reproduce_records_the_full_rebuild_outside_the_snakemake_outputs():
     makefile = (REPO / "Makefile").read_text()
-    assert "cablefk.provenance full-rebuild reports/full_rebuild.json" in makefile
+    assert "cablefk.report.provenance full-rebuild reports/full_rebuild.json" in makefile
     smk = "".join(p.read_text() for p in (REPO / "workflow" / "rules").glob("*.smk"))
     assert "full_rebuild.json" not in smk  # never a rule output: snakemake would delete it

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from cablefk import readme
+from cablefk.report import readme
 
 from .conftest import REPO
 

@@ -8,7 +8,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
-from cablefk.robot import Robot, angles_from_rotation, rotation
+from cablefk.model.robot import Robot, angles_from_rotation, rotation
 
 angle = st.floats(-np.pi, np.pi, allow_nan=False)
 angles3 = st.tuples(angle, angle, angle)

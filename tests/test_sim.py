@@ -1,4 +1,4 @@
-"""cablefk.sim: the MuJoCo model, settling to the lowest equilibrium, bad input."""
+"""cablefk.physics.sim: the MuJoCo model, settling to the lowest equilibrium, bad input."""
 
 from __future__ import annotations
 
@@ -13,8 +13,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.optimize import minimize
 
-from cablefk import sim
-from cablefk.robot import Robot, rotation
+from cablefk.model.robot import Robot, rotation
+from cablefk.physics import sim
 
 from .conftest import paper_robot, three_cable_robot, uneven_robot
 

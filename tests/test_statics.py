@@ -15,8 +15,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from cablefk import statics
-from cablefk.robot import Robot, rotation
+from cablefk.model.robot import Robot, rotation
+from cablefk.physics import statics
 
 from .conftest import paper_robot, three_cable_robot, uneven_robot
 
@@ -283,7 +283,7 @@ def test_params_from_config_reads_degrees_and_rejects_bad_values():
     (paper_robot, {}),
 ])
 def test_lowest_equilibrium_agrees_with_mujoco_settling(make, sim_params):
-    from cablefk import sim
+    from cablefk.physics import sim
     robot = make()
     rng = np.random.default_rng(11)
     poses = np.c_[rng.uniform(-0.05, 0.05, (4, 2)), rng.uniform(0.0, 0.12, 4),

@@ -1,4 +1,4 @@
-"""cablefk.sweeps: layer-by-layer back-and-forth IK sweeps at zero angles."""
+"""cablefk.data.sweeps: layer-by-layer back-and-forth IK sweeps at zero angles."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from cablefk import sweeps
+from cablefk.data import sweeps
 
 from .conftest import load_repo_config, paper_robot
 

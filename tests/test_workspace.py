@@ -8,8 +8,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from cablefk import statics, workspace
-from cablefk.robot import Robot
+from cablefk.data import dataset
+from cablefk.model.robot import Robot
+from cablefk.physics import shells, statics, uniqueness
 
 from .conftest import paper_robot, three_cable_robot, uneven_robot
 
@@ -20,7 +21,7 @@ POSES = st.tuples(st.floats(-0.05, 0.05), st.floats(-0.05, 0.05), st.floats(0.0,
 def test_shell_radii_are_length_minus_and_plus_the_arm():
     robot = Robot(anchors=[[0, 0, 1.0], [1, 0, 1.0]], attachments=[[0.03, 0.04, 0], [0, 0, 0.2]],
                   mass=1.0, inertia=[1, 1, 1])
-    inner, outer = workspace.shell_radii(robot, [0.5, 0.1])
+    inner, outer = shells.shell_radii(robot, [0.5, 0.1])
     np.testing.assert_allclose(inner, [0.45, 0.0])  # clipped: the arm exceeds the cable
     np.testing.assert_allclose(outer, [0.55, 0.3])
 
@@ -34,7 +35,7 @@ ROBOTS = {"paper": paper_robot(), "three_cable": three_cable_robot(), "uneven": 
 def test_com_of_any_pose_lies_in_every_taut_shell(name, pose):
     robot = ROBOTS[name]
     lengths = robot.ik(np.array(pose))
-    count = workspace.shell_count(robot, lengths * (1 + 1e-12), np.array(pose[:3]))
+    count = shells.shell_count(robot, lengths * (1 + 1e-12), np.array(pose[:3]))
     assert count == robot.n_cables
 
 
@@ -42,12 +43,12 @@ def test_shell_count_outside_and_slack_balls():
     robot = paper_robot()
     lengths = np.full(4, 0.3)
     far = robot.anchors[0] + [0, 0, -0.4]
-    assert workspace.shell_count(robot, lengths, far, taut=False) < 4
+    assert shells.shell_count(robot, lengths, far, taut=False) < 4
     near = robot.anchors[0] + [0, 0, -0.01]  # inside every ball but no taut shell
-    assert workspace.shell_count(robot, lengths, near) < workspace.shell_count(
+    assert shells.shell_count(robot, lengths, near) < shells.shell_count(
         robot, lengths, near, taut=False)
     with pytest.raises(ValueError, match="points"):
-        workspace.shell_count(robot, lengths, [0.0, 0.0])
+        shells.shell_count(robot, lengths, [0.0, 0.0])
 
 
 @pytest.mark.parametrize("make", [paper_robot, three_cable_robot])
@@ -55,19 +56,19 @@ def test_intersection_box_holds_the_equilibrium_and_lower_bound_holds(make):
     robot = make()
     lengths = robot.ik(np.array([0.02, -0.01, 0.08, 0.1, -0.1, 0.05]))
     eq = statics.lowest_equilibrium(robot, lengths, starts=4, seed=0)
-    lo, hi = workspace.intersection_box(robot, lengths, 40, taut=False)
+    lo, hi = shells.intersection_box(robot, lengths, 40, taut=False)
     assert np.all(eq.pose[:3] >= lo) and np.all(eq.pose[:3] <= hi)
     bound = statics.outer_ball_lowest_point(robot, lengths)
     assert bound.position[2] <= eq.pose[2] + 1e-9
 
 
 def test_intersection_box_is_none_without_intersection():
-    assert workspace.intersection_box(paper_robot(), np.full(4, 0.05)) is None
+    assert shells.intersection_box(paper_robot(), np.full(4, 0.05)) is None
 
 
 def test_vertical_slice_shapes_and_counts():
     robot = paper_robot()
-    x, z, count = workspace.vertical_slice(robot, np.full(4, 0.3), 0.0, (-0.2, 0.2),
+    x, z, count = shells.vertical_slice(robot, np.full(4, 0.3), 0.0, (-0.2, 0.2),
                                            (-0.1, 0.3), points=30)
     assert x.shape == z.shape == (30,) and count.shape == (30, 30)
     assert count.max() <= 4 and count.min() >= 0
@@ -77,15 +78,15 @@ def test_random_poses_inside_respect_lengths_and_angles():
     robot = paper_robot()
     lengths = robot.ik(np.array([0.0, 0.05, 0.1, 0.0, 0.0, 0.0]))
     rng = np.random.default_rng(4)
-    poses = workspace.random_poses_inside(robot, lengths, 20, rng, np.pi / 4)
+    poses = uniqueness.random_poses_inside(robot, lengths, 20, rng, np.pi / 4)
     assert poses.shape == (20, 6)
     assert np.all(robot.ik(poses) <= lengths + 1e-9)
     assert np.all(np.abs(poses[:, 3:]) <= np.pi / 4)
     assert np.ptp(poses[:, 2]) > 1e-3  # spread inside the workspace, not all at the bottom
-    again = workspace.random_poses_inside(robot, lengths, 20, np.random.default_rng(4), np.pi / 4)
+    again = uniqueness.random_poses_inside(robot, lengths, 20, np.random.default_rng(4), np.pi / 4)
     np.testing.assert_array_equal(poses, again)
     with pytest.raises(ValueError, match="lengths"):
-        workspace.random_poses_inside(robot, np.full(4, 0.05), 2, rng, np.pi / 4)
+        uniqueness.random_poses_inside(robot, np.full(4, 0.05), 2, rng, np.pi / 4)
 
 
 class _StandInSettler:
@@ -103,25 +104,25 @@ def test_uniqueness_study_is_independent_of_workers_and_counts_releases():
     robot = paper_robot()
     lengths = robot.ik(np.array([[0.0, 0.05, 0.1, 0, 0, 0], [0.03, -0.08, 0.06, 0, 0, 0],
                                  [-0.05, 0.1, 0.12, 0, 0, 0]]))
-    cfg = workspace.UniquenessSettings(starts=4, releases=2)
+    cfg = uniqueness.UniquenessSettings(starts=4, releases=2)
     seed = np.random.SeedSequence(3)
-    one = workspace.uniqueness_study(robot, lengths, seed, cfg, statics.StaticsParams(),
+    one = uniqueness.uniqueness_study(robot, lengths, seed, cfg, statics.StaticsParams(),
                                      _StandInSettler, workers=1)
-    two = workspace.uniqueness_study(robot, lengths, np.random.SeedSequence(3), cfg,
+    two = uniqueness.uniqueness_study(robot, lengths, np.random.SeedSequence(3), cfg,
                                      statics.StaticsParams(), _StandInSettler, workers=2)
     pd.testing.assert_frame_equal(one, two, check_exact=True)
     assert (one["n_release_at_lowest"] == 2).all()
-    summary = workspace.summarise_uniqueness(one, cfg).set_index("quantity")["value"]
+    summary = uniqueness.summarise_uniqueness(one, cfg).set_index("quantity")["value"]
     assert summary["simulated releases"] == 6
     assert summary["releases at rest at the lowest minimum"] == 6
 
 
 def test_uniqueness_study_with_mujoco():
-    from cablefk import sim
+    from cablefk.physics import sim, uniqueness
     robot = paper_robot()
     lengths = robot.ik(np.array([[0.02, 0.04, 0.09, 0, 0, 0]]))
-    cfg = workspace.UniquenessSettings(starts=4, releases=3)
-    table = workspace.uniqueness_study(robot, lengths, np.random.SeedSequence(0), cfg,
+    cfg = uniqueness.UniquenessSettings(starts=4, releases=3)
+    table = uniqueness.uniqueness_study(robot, lengths, np.random.SeedSequence(0), cfg,
                                        statics.StaticsParams(), sim.Settler)
     assert table.loc[0, "n_release_converged"] == 3
     assert table.loc[0, "n_release_at_lowest"] == 3
@@ -131,9 +132,9 @@ def test_uniqueness_study_with_mujoco():
 def _frame(robot):
     poses = np.array([[0.0, 0.0, 0.1, 0, 0, 0], [0.05, 0.1, 0.05, 0.1, 0, 0],
                       [0.01, 0.02, 0.08, 1.2, 0, 0], [np.nan] * 6])
-    frame = pd.DataFrame(poses, columns=workspace.POSE_COLUMNS)
+    frame = pd.DataFrame(poses, columns=dataset.POSE_COLUMNS)
     lengths = robot.ik(np.nan_to_num(poses))
-    for i, col in enumerate(workspace.length_columns(robot.n_cables)):
+    for i, col in enumerate(dataset.length_columns(robot.n_cables)):
         frame[col] = lengths[:, i]
     frame["converged"] = [True, True, True, False]
     frame["n_taut"] = [4, 4, 4, 0]
@@ -143,10 +144,10 @@ def _frame(robot):
 def test_kept_mask_and_pick_example():
     robot = paper_robot()
     frame = _frame(robot)
-    np.testing.assert_array_equal(workspace.kept_mask(frame, np.pi / 4),
+    np.testing.assert_array_equal(dataset.kept_mask(frame, 45),
                                   [True, True, False, False])
-    assert workspace.pick_example(frame, robot, np.pi / 4, fraction=(1, 1, 0)) == 1
-    assert workspace.pick_example(frame, robot, np.pi / 4, row=2) == 2
+    assert dataset.pick_example(frame, robot, 45, fraction=(1, 1, 0)) == 1
+    assert dataset.pick_example(frame, robot, 45, row=2) == 2
     with pytest.raises(ValueError, match="example_row"):
-        workspace.pick_example(frame, robot, np.pi / 4, row=9)
-    np.testing.assert_array_equal(workspace.sample_ids(frame), np.arange(4))
+        dataset.pick_example(frame, robot, 45, row=9)
+    np.testing.assert_array_equal(dataset.sample_ids(frame), np.arange(4))

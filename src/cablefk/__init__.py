@@ -1,27 +1,73 @@
 """cablefk: forward kinematics of under-constrained cable-driven parallel robots.
 
-Library parts, each usable without the pipeline:
+The package is laid out by stage, in the order data flows through the pipeline; a stage
+imports only the stages above it in this list:
 
-- :mod:`cablefk.robot`   the robot as an immutable value (geometry, mass), IK, Jacobians
-- :mod:`cablefk.config`  loading and schema validation of ``config.yaml``
-- :mod:`cablefk.sim`     MuJoCo model and settling to static equilibrium
-- :mod:`cablefk.balls`   exact lowest point of an intersection of balls (the settling start)
-- :mod:`cablefk.kkt`     Newton refinement of eq. 5's KKT conditions, second-order test
-- :mod:`cablefk.sweeps`  layer-by-layer IK sweeps that make the dataset
-- :mod:`cablefk.statics` eq. 5 optimiser and convex (SOCP) equilibrium programs
-- :mod:`cablefk.lolimot` the LoLiMoT neuro-fuzzy regressor
-- :mod:`cablefk.fk`      the multi-output FK model built from LoLiMoT regressors
-- :mod:`cablefk.dataset` sharded dataset: settling sweeps, kept/dropped, the seeded split
-- :mod:`cablefk.workspace` cable shells (eq. 6) and their intersection
-- :mod:`cablefk.features` inputs computed from the lengths (trilaterated position)
-- :mod:`cablefk.baselines` the models the paper dismissed (MLP, RBF) and the no-statics answer
-- :mod:`cablefk.helix`   the desired path and its workspace check
-- :mod:`cablefk.control` PD helix tracking with FK feedback on the MuJoCo plant
-- :mod:`cablefk.emulated` an imperfect plant standing in for the paper's hardware
-- :mod:`cablefk.comparison`, :mod:`cablefk.assumptions`, :mod:`cablefk.provenance`,
-  :mod:`cablefk.readme`, :mod:`cablefk.io`, :mod:`cablefk.plots` the report and its plumbing
+- :mod:`cablefk.files`    atomic writers of tables, JSON and figures (every stage uses them)
+- :mod:`cablefk.streams`  the named random streams of the seed tree
+- :mod:`cablefk.model`    the robot as a value (geometry, IK, Jacobians); the config loader
+- :mod:`cablefk.physics`  MuJoCo settling, eq. 5 and convex equilibrium programs, KKT
+  refinement, cable shells, the uniqueness study
+- :mod:`cablefk.data`     IK sweeps, settled shards, the dataset's table (one definition)
+- :mod:`cablefk.learn`    features, LoLiMoT, the compiled kernel, the FK model, baselines
+- :mod:`cablefk.control`  the desired path, plants (MuJoCo, emulated), the PD loop
+- :mod:`cablefk.report`   comparison with the paper, assumptions, provenance, plots
+- :mod:`cablefk.cli`      the ``cablefk`` command
+
+The main names are importable from the top level (``from cablefk import Robot, FKModel``);
+they are loaded on first use, so ``import cablefk`` stays light (no MuJoCo, no cvxpy).
 
 Units are SI throughout (m, kg, s, rad, N).
 """
 
+from __future__ import annotations
+
+import importlib
+from typing import Any
+
 __version__ = "0.1.0"
+
+#: Public name -> module that defines it.
+_PUBLIC = {
+    "Robot": "cablefk.model.robot",
+    "rotation": "cablefk.model.robot",
+    "angles_from_rotation": "cablefk.model.robot",
+    "load_config": "cablefk.model.config",
+    "SimParams": "cablefk.physics.sim",
+    "Settler": "cablefk.physics.sim",
+    "settle": "cablefk.physics.sim",
+    "settle_many": "cablefk.physics.sim",
+    "refine": "cablefk.physics.kkt",
+    "StaticsParams": "cablefk.physics.statics",
+    "lowest_equilibrium": "cablefk.physics.statics",
+    "socp_solver": "cablefk.physics.statics",
+    "SweepParams": "cablefk.data.sweeps",
+    "sweep_lengths": "cablefk.data.sweeps",
+    "dataset_arrays": "cablefk.data.dataset",
+    "kept_mask": "cablefk.data.dataset",
+    "LoLiMoTRegressor": "cablefk.learn.lolimot",
+    "FKModel": "cablefk.learn.fk",
+    "Helix": "cablefk.control.path",
+    "ControlParams": "cablefk.control.loop",
+    "TrackingSetup": "cablefk.control.loop",
+    "track": "cablefk.control.loop",
+    "MujocoPlant": "cablefk.control.plant",
+    "EmulatedPlant": "cablefk.control.emulated",
+    "Imperfections": "cablefk.control.emulated",
+}
+_ALIASES = {"load_config": "load"}
+
+__all__ = sorted(_PUBLIC)
+
+
+def __getattr__(name: str) -> Any:
+    """Load a public name from its module on first use (PEP 562)."""
+    if name not in _PUBLIC:
+        raise AttributeError(f"module 'cablefk' has no attribute {name!r}")
+    value = getattr(importlib.import_module(_PUBLIC[name]), _ALIASES.get(name, name))
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))

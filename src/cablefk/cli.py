@@ -15,7 +15,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from cablefk.fk import DISPLAY, OUTPUTS, UNITS, FKModel
+from cablefk.learn.fk import DISPLAY, OUTPUTS, UNITS, FKModel
 
 
 def _parser() -> argparse.ArgumentParser:

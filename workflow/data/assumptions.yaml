@@ -47,7 +47,7 @@ entries:
   - id: simulation_model
     paper: "Sec. 2-1, Sec. 8 item 5"
     question: "The SimMechanics model: cables as chains of massive cylindrical elements, count varying with length; stiffness, damping, winch model and settling time unknown."
-    decision: "The data come from a MuJoCo rigid end-effector on massless, inextensible, slack-able cables (one limited spatial tendon per cable, range [0, L_i]). Massive, elastic cables appear only in the emulated plant (cablefk.emulated)."
+    decision: "The data come from a MuJoCo rigid end-effector on massless, inextensible, slack-able cables (one limited spatial tendon per cable, range [0, L_i]). Massive, elastic cables appear only in the emulated plant (cablefk.control.emulated)."
     reason: "The paper's data are quasi-static rest poses, which depend only on geometry, mass and which cables are taut; a massless-cable model gives those exactly (every sample is checked against the convex program), and the cable-mass effect is measured separately."
     keys: [sim.timestep, sim.tendon_timeconst, sim.linear_damping, sim.angular_damping]
     measured: "reports/validation_equilibrium.md; reports/emulated_experiment.md (cable_density row)"

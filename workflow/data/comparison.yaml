@@ -1,5 +1,5 @@
 # How each published number (reports/published.csv) is answered by a table the pipeline wrote.
-# Keys: see cablefk.comparison. The first entry of a list answers the id; the others stand
+# Keys: see cablefk.report.comparison. The first entry of a list answers the id; the others stand
 # beside it as <id>@<variant>. Tolerances are in the published unit.
 headline:   # rows shown in the README's headline table, in this order
   - nn_mae_position

@@ -6,7 +6,7 @@ from snakemake.utils import min_version, validate
 
 min_version("9.0")
 
-# Stops before any job runs, naming the key that is wrong (cablefk.config adds the fix).
+# Stops before any job runs, naming the key that is wrong (cablefk.model.config adds the fix).
 validate(config, schema="../schemas/config.schema.json")
 
 # Every stage's rules file appends its final outputs here; `rule all` requests them all.

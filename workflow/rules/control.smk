@@ -1,6 +1,6 @@
 # Control: PD helix tracking with the FK model in the loop (Figs. 12-14), the end-effector
 # size study (Fig. 3) and the emulated experiment (Figs. 15-16) (cablefk.control, .helix,
-# .emulated). Every run steps the MuJoCo model of cablefk.sim in time.
+# .emulated). Every run steps the MuJoCo model of cablefk.physics.sim in time.
 
 # The sim keys the plant reads (the figure and benchmark sub-sections belong to other rules).
 CONTROL_SIM = {k: v for k, v in config.get("sim", {}).items()

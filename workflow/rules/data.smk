@@ -1,4 +1,4 @@
-# The simulated robot and the dataset (cablefk.sim, cablefk.sweeps, cablefk.dataset):
+# The simulated robot and the dataset (cablefk.physics.sim, cablefk.data.sweeps, cablefk.data.shards):
 # the MJCF model, IK layer sweeps settled in MuJoCo in shards, the merged and split dataset,
 # its summary, Figs. 2 and 6, and the settling benchmark.
 

@@ -1,4 +1,4 @@
-# LoLiMoT FK models (cablefk.lolimot, cablefk.fk): training with neuron selection, the error
+# LoLiMoT FK models (cablefk.learn.lolimot, cablefk.learn.fk): training with neuron selection, the error
 # figures (7, 9, 10, 11) and tables, the baselines the paper dismissed, the off-manifold test
 # and the timing of the regressor.
 

@@ -1,5 +1,5 @@
 # Statics: convex validation of the dataset, the uniqueness study, the workspace figures (4, 5)
-# and the timing of the FK methods (cablefk.statics, cablefk.workspace).
+# and the timing of the FK methods (cablefk.physics.statics, cablefk.workspace).
 
 
 rule validation_equilibrium:

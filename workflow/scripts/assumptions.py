@@ -2,15 +2,16 @@
 
 import yaml
 
-from cablefk import assumptions, io
+from cablefk import files
+from cablefk.report import assumptions
 
 
 def main(sm) -> None:
     with open(sm.input.decisions) as fh:
         doc = yaml.safe_load(fh)
     text = assumptions.render(doc["entries"], sm.params.config, intro=doc.get("intro", ""))
-    io.write_text(text, sm.output[0])
+    files.write_text(text, sm.output[0])
 
 
-with io.rule_log(snakemake):  # noqa: F821
+with files.rule_log(snakemake):  # noqa: F821
     main(snakemake)  # noqa: F821

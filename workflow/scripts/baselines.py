@@ -6,11 +6,12 @@ import time
 import numpy as np
 import pandas as pd
 
-from cablefk import baselines as bl
-from cablefk.fk import OUTPUTS, FKModel, dataset_arrays, error_stats, validation_split
-from cablefk.io import rule_log, write_table
-from cablefk.robot import Robot
-from cablefk.statics import StaticsParams, lowest_equilibrium
+from cablefk.data.dataset import dataset_arrays, row_mask
+from cablefk.files import rule_log, write_table
+from cablefk.learn import baselines as bl
+from cablefk.learn.fk import OUTPUTS, FKModel, error_stats, validation_split
+from cablefk.model.robot import Robot
+from cablefk.physics.statics import StaticsParams, lowest_equilibrium
 
 STAGE = 51  # random draws of this rule: validation split, RBF subset, eq. 5 subset and starts
 
@@ -20,7 +21,7 @@ sm = snakemake  # noqa: F821
 def main() -> None:
     cfg, seed = sm.params.baselines, sm.params.seed
     robot = Robot.from_config(sm.params.robot)
-    limit = np.deg2rad(sm.params.angle_limit_deg)
+    limit = sm.params.angle_limit_deg  # deg
     df = pd.read_parquet(sm.input.dataset)
     L, P = dataset_arrays(df, "train", limit)
     Lt, Pt = dataset_arrays(df, "test", limit)
@@ -37,9 +38,7 @@ def main() -> None:
 
 
     # (a) No statics: the commanded IK pose as the answer.
-    test_mask = (df["split"] == "test").to_numpy() & df["converged"].to_numpy(dtype=bool)
-    sub = df[test_mask]
-    sub = sub[np.all(np.abs(sub[["alpha", "beta", "gamma"]].to_numpy()) <= limit + 1e-12, axis=1)]
+    sub = df[row_mask(df, "test", limit)]
     cmd = bl.commanded_pose(sub[["commanded_x", "commanded_y", "commanded_z"]].to_numpy())
     add("no statics (commanded IK pose)", cmd, sub[list(OUTPUTS)].to_numpy(), 0.0, 0.0,
         "what ignoring gravity and tilt costs")

@@ -3,7 +3,8 @@
 import pandas as pd
 import yaml
 
-from cablefk import comparison, io
+from cablefk import files
+from cablefk.report import comparison
 
 
 def fmt(value: float) -> str:
@@ -16,7 +17,7 @@ def headline(table: pd.DataFrame, ids: list[str]) -> str:
         "quantity": rows["id"], "paper": rows["published"].map(fmt), "ours": rows["ours"].map(fmt),
         "unit": rows["unit"], "verdict": rows["verdict"], "what": rows["note"]})
     return ("Computed by the pipeline from this run's tables "
-            "(all rows: `reports/comparison.md`):\n\n" + io.markdown_table(view))
+            "(all rows: `reports/comparison.md`):\n\n" + files.markdown_table(view))
 
 
 def main(sm) -> None:
@@ -35,14 +36,14 @@ def main(sm) -> None:
         "Verdicts: `reproduced` within the stated tolerance, `better`/`worse` where one "
         "direction is an improvement, `differs` otherwise (claims: the evidence does not "
         "support the claim as stated), `not reproducible here`.", "",
-        "## Summary", "", io.markdown_table(counts),
-        "## Claims", "", io.markdown_table(claims),
-        "## Biggest differences (ours / paper)", "", io.markdown_table(gaps),
-        "## Every row", "", io.markdown_table(table),
+        "## Summary", "", files.markdown_table(counts),
+        "## Claims", "", files.markdown_table(claims),
+        "## Biggest differences (ours / paper)", "", files.markdown_table(gaps),
+        "## Every row", "", files.markdown_table(table),
         "Decisions behind these numbers: `reports/assumptions.md`.", ""])
-    io.write_text(text, sm.output.md)
-    io.write_text(headline(table, doc["headline"]), sm.output.headline)
+    files.write_text(text, sm.output.md)
+    files.write_text(headline(table, doc["headline"]), sm.output.headline)
 
 
-with io.rule_log(snakemake):  # noqa: F821
+with files.rule_log(snakemake):  # noqa: F821
     main(snakemake)  # noqa: F821

@@ -3,17 +3,18 @@
 import sys
 import time
 
-from cablefk import dataset, sim, sweeps
-from cablefk.robot import Robot
+from cablefk.data import shards, sweeps
+from cablefk.model.robot import Robot
+from cablefk.physics import sim
 
 sm = snakemake  # noqa: F821
 robot = Robot.from_config(sm.params.robot)
 sweep_params = sweeps.SweepParams.from_config(sm.params.sweeps)
-ids = dataset.shard_sweeps(sweep_params.n_sweeps, int(sm.params.shards), int(sm.wildcards.shard))
+ids = shards.shard_sweeps(sweep_params.n_sweeps, int(sm.params.shards), int(sm.wildcards.shard))
 t0 = time.perf_counter()
-df = dataset.settle_sweeps(robot, sweep_params, sim.SimParams.from_config(sm.params.sim), ids)
+df = shards.settle_sweeps(robot, sweep_params, sim.SimParams.from_config(sm.params.sim), ids)
 seconds = time.perf_counter() - t0
-dataset.write_parquet(df, sm.output[0])
+shards.write_parquet(df, sm.output[0])
 with open(sm.log[0], "w") as log:
     msg = (f"shard {sm.wildcards.shard}: sweeps {ids.tolist()}, {len(df)} samples, "
            f"{int(df['converged'].sum())} converged, {seconds:.1f} s "

@@ -2,8 +2,9 @@
 
 import pandas as pd
 
-from cablefk import dataset, io
-from cablefk.robot import Robot
+from cablefk import files
+from cablefk.data import dataset
+from cablefk.model.robot import Robot
 
 sm = snakemake  # noqa: F821
 
@@ -23,8 +24,9 @@ def main() -> None:
     the angles are not set by the lengths. The shift is |settled - commanded| of the centre of
     mass (IK at zero angles "assumed correct", as in the paper).
     """
-    io.write_table(table, sm.output.csv, title="Dataset summary", notes=notes, md_path=sm.output.md)
+    files.write_table(table, sm.output.csv, title="Dataset summary", notes=notes,
+                      md_path=sm.output.md)
 
 
-with io.rule_log(sm):
+with files.rule_log(sm):
     main()

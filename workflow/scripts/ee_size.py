@@ -3,7 +3,7 @@
 import numpy as np
 import pandas as pd
 
-from cablefk.io import rule_log, write_table
+from cablefk.files import rule_log, write_table
 
 
 def main(sm) -> None:

@@ -1,14 +1,14 @@
 """Rule ee_size_paths: open-loop helix runs for end-effectors of several diameters (Fig. 3).
 
 The helix's IK lengths at zero angles are commanded to the MuJoCo plant of a robot whose
-attachments are scaled to each diameter (cablefk.control.scaled_end_effector).
+attachments are scaled to each diameter (cablefk.control.loop.scaled_end_effector).
 """
 
 import numpy as np
 import pandas as pd
 
-from cablefk.control import TrackingSetup, scaled_end_effector, track
-from cablefk.io import atomic_path, rule_log
+from cablefk.control.loop import TrackingSetup, scaled_end_effector, track
+from cablefk.files import atomic_path, rule_log
 
 
 def main(sm) -> None:

@@ -1,13 +1,13 @@
 """Rule emulated_experiment: reports/emulated_experiment.csv, what each imperfection costs.
 
-Every row is an emulated run (cablefk.emulated): the paper's hardware cannot be repeated.
+Every row is an emulated run (cablefk.control.emulated): the paper's hardware cannot be repeated.
 """
 
 import pandas as pd
 
-from cablefk.control import TrackingResult
-from cablefk.emulated import IMPERFECTIONS, Imperfections
-from cablefk.io import rule_log, write_table
+from cablefk.control.emulated import IMPERFECTIONS, Imperfections
+from cablefk.control.loop import TrackingResult
+from cablefk.files import rule_log, write_table
 
 UNITS = {"cable_axial_stiffness": "N (EA)", "cable_density": "kg/m", "anchor_error": "m (std)",
          "encoder_resolution": "m/count", "actuator_lag": "s"}

@@ -1,19 +1,20 @@
 """Rule emulated_points: simulated, emulated and FK-estimated positions on a grid (Fig. 15).
 
 At each grid point the IK lengths at zero angles are commanded; the nominal simulation's
-equilibrium (cablefk.sim), the emulated plant's rest position (every imperfection on) and the
-FK model's estimate from the emulated plant's measured lengths are recorded.
+equilibrium (cablefk.physics.sim), the emulated plant's rest position (every imperfection on)
+and the FK model's estimate from the emulated plant's measured lengths are recorded.
 """
 
 import numpy as np
 import pandas as pd
 
-from cablefk import sim
-from cablefk.control import plant_limits, zero_angle_lengths
-from cablefk.emulated import EmulatedPlant, Imperfections
-from cablefk.fk import FKModel
-from cablefk.io import atomic_path, rule_log
-from cablefk.robot import Robot
+from cablefk.control.emulated import EmulatedPlant, Imperfections
+from cablefk.control.loop import zero_angle_lengths
+from cablefk.control.plant import plant_limits
+from cablefk.files import atomic_path, rule_log
+from cablefk.learn.fk import FKModel
+from cablefk.model.robot import Robot
+from cablefk.physics import sim
 
 
 def main(sm) -> None:

@@ -5,13 +5,13 @@ and ``all`` together (magnitudes from config ``emulated.imperfections``). Emulat
 hardware run.
 """
 
-import numpy as np
 import pandas as pd
 
-from cablefk.control import TrackingSetup, track, zero_angle_lengths
-from cablefk.emulated import EmulatedPlant, Imperfections
-from cablefk.fk import FKModel, dataset_arrays
-from cablefk.io import rule_log
+from cablefk.control.emulated import EmulatedPlant, Imperfections
+from cablefk.control.loop import TrackingSetup, track, zero_angle_lengths
+from cablefk.data.dataset import dataset_arrays
+from cablefk.files import rule_log
+from cablefk.learn.fk import FKModel
 
 
 def main(sm) -> None:
@@ -20,7 +20,7 @@ def main(sm) -> None:
     base = Imperfections.from_config(sm.params.emulated["imperfections"], seed=sm.params.seed)
     model = FKModel.load(sm.input.model)
     L, P = dataset_arrays(pd.read_parquet(sm.input.dataset), "train",
-                          np.deg2rad(sm.params.angle_limit_deg))
+                          sm.params.angle_limit_deg)
     length_box, position_box = setup.training_boxes(L, P)
     start = zero_angle_lengths(robot, setup.helix.position(0.0))
     for case, path in zip(sm.params.cases, sm.output.logs, strict=True):

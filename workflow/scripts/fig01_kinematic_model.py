@@ -2,8 +2,9 @@
 
 import numpy as np
 
-from cablefk import io, plots
-from cablefk.robot import Robot, rotation
+from cablefk import files
+from cablefk.model.robot import Robot, rotation
+from cablefk.report import plots
 
 
 def arrow(ax, start, vec, color, label=None, lw=1.2):
@@ -67,9 +68,9 @@ def main(sm) -> None:
     ang = sm.params.figure["example_angles_deg"]
     fig.suptitle("Fig. 1 (reproduced): kinematic model, eq. 1  $c = -l_i + a_i - R b_i$;  "
                  f"c = {np.round(c, 3).tolist()} m, (α, β, γ) = {ang} deg", fontsize=10)
-    io.save_figure(fig, sm.output[0])
+    files.save_figure(fig, sm.output[0])
     plots.close(fig)
 
 
-with io.rule_log(snakemake):  # noqa: F821
+with files.rule_log(snakemake):  # noqa: F821
     main(snakemake)  # noqa: F821

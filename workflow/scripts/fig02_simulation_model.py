@@ -12,8 +12,10 @@ os.environ.setdefault("MUJOCO_GL", "egl")  # before mujoco is imported
 import mujoco  # noqa: E402
 import numpy as np  # noqa: E402
 
-from cablefk import io, plots, sim  # noqa: E402
-from cablefk.robot import Robot  # noqa: E402
+from cablefk import files  # noqa: E402
+from cablefk.model.robot import Robot  # noqa: E402
+from cablefk.physics import sim  # noqa: E402
+from cablefk.report import plots  # noqa: E402
 
 
 def model_at_rest(sm):
@@ -92,9 +94,9 @@ def main(sm) -> None:
                  f"free body 'ee' ({robot.mass:g} kg), {robot.n_cables} limited spatial tendons "
                  f"[0, L_i]; at rest with {taut} taut, COM {np.round(rest.pose[:3], 4).tolist()} m",
                  fontsize=8)
-    io.save_figure(fig, sm.output[0])
+    files.save_figure(fig, sm.output[0])
     plots.close(fig)
 
 
-with io.rule_log(snakemake):  # noqa: F821
+with files.rule_log(snakemake):  # noqa: F821
     main(snakemake)  # noqa: F821

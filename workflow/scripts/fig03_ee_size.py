@@ -3,9 +3,9 @@
 import numpy as np
 import pandas as pd
 
-from cablefk import plots
-from cablefk.control import path_errors
-from cablefk.io import rule_log
+from cablefk.control.loop import path_errors
+from cablefk.files import rule_log
+from cablefk.report import plots
 
 
 def main(sm) -> None:

@@ -3,8 +3,11 @@
 import numpy as np
 import pandas as pd
 
-from cablefk import io, plots, workspace
-from cablefk.robot import Robot
+from cablefk import files
+from cablefk.data import dataset
+from cablefk.model.robot import Robot
+from cablefk.physics import shells
+from cablefk.report import plots
 
 
 def sphere(centre: np.ndarray, radius: float, turn: float) -> tuple[np.ndarray, ...]:
@@ -70,15 +73,15 @@ def main(sm) -> None:
     robot = Robot.from_config(sm.params.robot)
     cfg = sm.params.workspace
     frame = pd.read_parquet(sm.input.dataset)
-    row = workspace.pick_example(frame, robot, np.deg2rad(sm.params.angle_limit_deg),
+    row = dataset.pick_example(frame, robot, sm.params.angle_limit_deg,
                                  cfg["example_row"], cfg["example_fraction"])
     k = int(cfg["shell_cable"]) - 1
     if not 0 <= k < robot.n_cables:
         raise ValueError(f"workspace.shell_cable: {k + 1} is not a cable (1..{robot.n_cables})")
-    lengths = frame[workspace.length_columns(robot.n_cables)].to_numpy(float)[row]
-    inner, outer = workspace.shell_radii(robot, lengths)
+    lengths = frame[dataset.length_columns(robot.n_cables)].to_numpy(float)[row]
+    inner, outer = shells.shell_radii(robot, lengths)
     arm = float(np.linalg.norm(robot.attachments[k]))
-    com = frame[workspace.POSE_COLUMNS[:3]].to_numpy(float)[row]
+    com = frame[list(dataset.POSE_COLUMNS[:3])].to_numpy(float)[row]
     anchor = robot.anchors[k]
     fig = plots.plt.figure(figsize=(12, 4.4))
     draw_3d(fig.add_subplot(1, 3, 1, projection="3d"), anchor, inner[k], outer[k], com)
@@ -88,9 +91,9 @@ def main(sm) -> None:
     plots.finish(fig, sm.output[0],
                  f"Fig. 4 (reproduced): workspace of taut cable {k + 1} (eq. 6), "
                  f"l = {1e3 * lengths[k]:.1f} mm, b = |b_{k + 1}| = {1e3 * arm:.1f} mm "
-                 f"(dataset sample {workspace.sample_ids(frame)[row]})\n"
+                 f"(dataset sample {dataset.sample_ids(frame)[row]})\n"
                  "left: the shell's lower half, a quarter cut away", fontsize=8)
 
 
-with io.rule_log(snakemake):  # noqa: F821
+with files.rule_log(snakemake):  # noqa: F821
     main(snakemake)  # noqa: F821

@@ -4,8 +4,11 @@ point from the fixed-orientation SOCP, from eq. 5 and from the MuJoCo rest pose.
 import numpy as np
 import pandas as pd
 
-from cablefk import io, plots, statics, workspace
-from cablefk.robot import Robot, rotation
+from cablefk import files
+from cablefk.data import dataset
+from cablefk.model.robot import Robot, rotation
+from cablefk.physics import shells, statics
+from cablefk.report import plots
 
 MARKS = {"shells": ("v", "C4", "lowest point of the outer shells (lower bound)"),
          "socp": ("*", "C3", "SOCP at the MuJoCo orientation"),
@@ -31,13 +34,13 @@ def mark(ax, points: dict[str, np.ndarray], dims: list[int]) -> None:
 
 def draw_3d(ax, robot, lengths, pose, points, grid_points) -> None:
     """The intersection as a point cloud, zoomed on it; cables drawn as stubs to the anchors."""
-    box = workspace.intersection_box(robot, lengths, grid_points)
+    box = shells.intersection_box(robot, lengths, grid_points)
     attach = robot.attachment_points(pose)
     view = [points["socp"] - 0.03, points["socp"] + 0.03]
     if box is not None:
         axes = [np.linspace(box[0][k], box[1][k], grid_points) for k in range(3)]
         grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
-        inside = grid[workspace.shell_count(robot, lengths, grid) == robot.n_cables]
+        inside = grid[shells.shell_count(robot, lengths, grid) == robot.n_cables]
         step = max(1, len(inside) // 5000)  # a readable cloud
         cloud = ax.scatter(*inside[::step].T, c=inside[::step, 2], cmap="viridis", s=2,
                            alpha=0.3, label="inside all shells (eq. 6)")
@@ -60,12 +63,12 @@ def draw_3d(ax, robot, lengths, pose, points, grid_points) -> None:
 
 def draw_slice(ax, robot, lengths, points, slice_points, grid_points) -> None:
     y = points["socp"][1]
-    inner, outer = workspace.shell_radii(robot, lengths)
+    inner, outer = shells.shell_radii(robot, lengths)
     # View: the intersection's bounding box, widened by its own size on each side.
-    box = workspace.intersection_box(robot, lengths, grid_points)
+    box = shells.intersection_box(robot, lengths, grid_points)
     lo, hi = box if box is not None else (points["socp"] - outer.min(), points["socp"])
     pad = hi - lo
-    x, z, count = workspace.vertical_slice(robot, lengths, y, (lo[0] - pad[0], hi[0] + pad[0]),
+    x, z, count = shells.vertical_slice(robot, lengths, y, (lo[0] - pad[0], hi[0] + pad[0]),
                                            (lo[2] - pad[2], hi[2] + pad[2]), slice_points)
     n = robot.n_cables
     mesh = ax.pcolormesh(x, z, count, cmap=plots.plt.get_cmap("Blues", n + 1), vmin=-0.5,
@@ -94,10 +97,10 @@ def main(sm) -> None:
     cfg = sm.params.workspace
     params = statics.StaticsParams.from_config(sm.params.statics)
     frame = pd.read_parquet(sm.input.dataset)
-    row = workspace.pick_example(frame, robot, np.deg2rad(sm.params.angle_limit_deg),
+    row = dataset.pick_example(frame, robot, sm.params.angle_limit_deg,
                                  cfg["example_row"], cfg["example_fraction"])
-    lengths = frame[workspace.length_columns(robot.n_cables)].to_numpy(float)[row]
-    pose = frame[workspace.POSE_COLUMNS].to_numpy(float)[row]
+    lengths = frame[dataset.length_columns(robot.n_cables)].to_numpy(float)[row]
+    pose = frame[list(dataset.POSE_COLUMNS)].to_numpy(float)[row]
     points = lowest_points(robot, lengths, pose, params)
     gap_um = 1e6 * np.linalg.norm(points["socp"] - points["mujoco"])
     bound_mm = 1e3 * (points["mujoco"][2] - points["shells"][2])
@@ -109,10 +112,10 @@ def main(sm) -> None:
     plots.finish(fig, sm.output[0],
                  f"Fig. 5 (reproduced): workspace for lengths "
                  f"{np.round(1e3 * lengths, 1).tolist()} mm (dataset sample "
-                 f"{workspace.sample_ids(frame)[row]})\nlowest point: SOCP vs MuJoCo "
+                 f"{dataset.sample_ids(frame)[row]})\nlowest point: SOCP vs MuJoCo "
                  f"{gap_um:.2g} um apart; the outer shells' lowest point (projected onto the "
                  f"slice) lies {bound_mm:.2f} mm below the rest COM", fontsize=8)
 
 
-with io.rule_log(snakemake):  # noqa: F821
+with files.rule_log(snakemake):  # noqa: F821
     main(snakemake)  # noqa: F821

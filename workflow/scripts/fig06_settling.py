@@ -9,8 +9,10 @@ import zlib
 import mujoco
 import numpy as np
 
-from cablefk import io, plots, sim
-from cablefk.robot import Robot
+from cablefk import files
+from cablefk.model.robot import Robot
+from cablefk.physics import sim
+from cablefk.report import plots
 
 STAGE = zlib.crc32(b"cablefk.fig06_settling")
 
@@ -81,5 +83,5 @@ def main(sm) -> None:
                  fontsize=8)
 
 
-with io.rule_log(snakemake):  # noqa: F821
+with files.rule_log(snakemake):  # noqa: F821
     main(snakemake)  # noqa: F821

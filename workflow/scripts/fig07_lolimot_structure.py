@@ -9,9 +9,10 @@ import numpy as np
 import pandas as pd
 from matplotlib.patches import Rectangle
 
-from cablefk import plots
-from cablefk.fk import FKModel, dataset_arrays
-from cablefk.io import rule_log, save_figure
+from cablefk.data.dataset import dataset_arrays
+from cablefk.files import rule_log, save_figure
+from cablefk.learn.fk import FKModel
+from cablefk.report import plots
 
 OUTPUT = 2  # z
 
@@ -22,7 +23,7 @@ def main() -> None:
     model = FKModel.load(sm.input.model)
     reg = model.models[OUTPUT]
     L, _ = dataset_arrays(pd.read_parquet(sm.input.dataset), "train",
-                          np.deg2rad(sm.params.angle_limit_deg))
+                          sm.params.angle_limit_deg)
     loc = reg.local_models()
     n_in = L.shape[1]
     counts = np.bincount(reg.splits_[:, 1], minlength=n_in) if len(reg.splits_) else np.zeros(n_in)

@@ -2,8 +2,9 @@
 
 import numpy as np
 
-from cablefk import io, plots
-from cablefk.robot import Robot
+from cablefk import files
+from cablefk.model.robot import Robot
+from cablefk.report import plots
 
 
 def main(sm) -> None:
@@ -30,9 +31,9 @@ def main(sm) -> None:
     ax.set_title(f"Fig. 8 (reproduced): {robot.n_cables}-cable spatial robot from config.yaml\n"
                  f"EE {robot.mass:g} kg at home position {np.round(pose[:3], 3).tolist()} m",
                  fontsize=9)
-    io.save_figure(fig, sm.output[0])
+    files.save_figure(fig, sm.output[0])
     plots.close(fig)
 
 
-with io.rule_log(snakemake):  # noqa: F821
+with files.rule_log(snakemake):  # noqa: F821
     main(snakemake)  # noqa: F821

@@ -9,16 +9,17 @@ import json
 import numpy as np
 import pandas as pd
 
-from cablefk import plots
-from cablefk.fk import DISPLAY, OUTPUTS, FKModel, dataset_arrays
-from cablefk.io import rule_log, save_figure
+from cablefk.data.dataset import dataset_arrays
+from cablefk.files import rule_log, save_figure
+from cablefk.learn.fk import DISPLAY, OUTPUTS, FKModel
+from cablefk.report import plots
 
 sm = snakemake  # noqa: F821
 
 
 def main() -> None:
     L, poses = dataset_arrays(pd.read_parquet(sm.input.dataset), "test",
-                              np.deg2rad(sm.params.angle_limit_deg))
+                              sm.params.angle_limit_deg)
     summary = json.loads(open(sm.input.summary).read())
     paper_counts = sm.params.lolimot["paper_neurons"]
     fig, axes = plots.figure(2, 3, figsize=(11, 6.4))

@@ -2,8 +2,9 @@
 
 from matplotlib.patches import Circle, FancyBboxPatch
 
-from cablefk import io, plots
-from cablefk.io import rule_log
+from cablefk import files
+from cablefk.files import rule_log
+from cablefk.report import plots
 
 BOX = {"boxstyle": "round,pad=0.02", "fc": "#eef3fb", "ec": "#2b4c7e", "lw": 1.2}
 
@@ -82,7 +83,7 @@ def main(sm) -> None:
     ax.set_title(f"Fig. 12 (reproduced): PD position control with FK feedback at "
                  f"{c['rate']:g} Hz;  $L_{{k+1}} = L_k + \\Delta t\\, J(\\hat c_k)\\, v_k$",
                  fontsize=10)
-    io.save_figure(fig, sm.output[0])
+    files.save_figure(fig, sm.output[0])
     plots.close(fig)
 
 

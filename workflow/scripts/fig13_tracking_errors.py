@@ -2,9 +2,9 @@
 
 import numpy as np
 
-from cablefk import plots
-from cablefk.control import TrackingResult
-from cablefk.io import rule_log
+from cablefk.control.loop import TrackingResult
+from cablefk.files import rule_log
+from cablefk.report import plots
 
 CASES = {"fk": ("closed loop, controller's FK model", "C0"),
          "paper": ("closed loop, paper-faithful FK model", "C1"),

@@ -2,10 +2,11 @@
 
 import numpy as np
 
-from cablefk import io, plots
-from cablefk.control import TrackingResult
-from cablefk.io import rule_log
-from cablefk.robot import Robot
+from cablefk import files
+from cablefk.control.loop import TrackingResult
+from cablefk.files import rule_log
+from cablefk.model.robot import Robot
+from cablefk.report import plots
 
 
 def main(sm) -> None:
@@ -40,7 +41,7 @@ def main(sm) -> None:
     top.set_title("top view", fontsize=9)
     top.legend(fontsize=7)
     fig.suptitle("Fig. 14 (reproduced): desired and travelled path (MuJoCo plant)", fontsize=10)
-    io.save_figure(fig, sm.output[0])
+    files.save_figure(fig, sm.output[0])
     plots.close(fig)
 
 

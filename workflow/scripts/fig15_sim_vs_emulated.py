@@ -3,8 +3,8 @@
 import numpy as np
 import pandas as pd
 
-from cablefk import plots
-from cablefk.io import rule_log
+from cablefk.files import rule_log
+from cablefk.report import plots
 
 
 def main(sm) -> None:

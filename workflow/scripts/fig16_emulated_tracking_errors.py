@@ -1,8 +1,8 @@
 """Fig. 16 (emulated): helix tracking error on the emulated plant, every imperfection on."""
 
-from cablefk import plots
-from cablefk.control import TrackingResult
-from cablefk.io import rule_log
+from cablefk.control.loop import TrackingResult
+from cablefk.files import rule_log
+from cablefk.report import plots
 
 
 def main(sm) -> None:

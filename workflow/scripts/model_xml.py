@@ -1,15 +1,16 @@
 """Rule model_xml: the MJCF model of the robot (results/model.xml), to open in the viewer."""
 
-from cablefk import io, sim
-from cablefk.robot import Robot
+from cablefk import files
+from cablefk.model.robot import Robot
+from cablefk.physics import sim
 
 sm = snakemake  # noqa: F821
 
 
 def main() -> None:
     robot = Robot.from_config(sm.params.robot)
-    io.write_text(sim.model_xml(robot, sim.SimParams.from_config(sm.params.sim)), sm.output[0])
+    files.write_text(sim.model_xml(robot, sim.SimParams.from_config(sm.params.sim)), sm.output[0])
 
 
-with io.rule_log(sm):
+with files.rule_log(sm):
     main()

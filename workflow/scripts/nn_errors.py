@@ -3,14 +3,15 @@
 import numpy as np
 import pandas as pd
 
-from cablefk.fk import DISPLAY, OUTPUTS, FKModel, dataset_arrays, error_stats
-from cablefk.io import rule_log, write_table
+from cablefk.data.dataset import dataset_arrays
+from cablefk.files import rule_log, write_table
+from cablefk.learn.fk import DISPLAY, OUTPUTS, FKModel, error_stats
 
 sm = snakemake  # noqa: F821
 
 
 def main() -> None:
-    limit = np.deg2rad(sm.params.angle_limit_deg)
+    limit = sm.params.angle_limit_deg  # deg
     df = pd.read_parquet(sm.input.dataset)
     published = pd.read_csv(sm.input.published).set_index("id")["value"]
     paper_mae = {"mm": published["nn_mae_position"], "deg": published["nn_mae_angle"]}

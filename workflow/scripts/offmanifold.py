@@ -3,19 +3,18 @@
 import numpy as np
 import pandas as pd
 
-from cablefk.fk import OUTPUTS, FKModel, dataset_arrays, error_stats
-from cablefk.io import rule_log, write_table
+from cablefk.data.dataset import dataset_arrays, row_mask
+from cablefk.files import rule_log, write_table
+from cablefk.learn.fk import OUTPUTS, FKModel, error_stats
 
 sm = snakemake  # noqa: F821
 
 
 def main() -> None:
-    limit = np.deg2rad(sm.params.angle_limit_deg)
+    limit = sm.params.angle_limit_deg  # deg
     df = pd.read_parquet(sm.input.samples)
     L, P = dataset_arrays(df, None, limit)
-    kept = df[df["converged"].to_numpy(dtype=bool)]
-    angles = np.abs(kept[["alpha", "beta", "gamma"]].to_numpy())
-    kept = kept[np.all(angles <= limit + 1e-12, axis=1)]
+    kept = df[row_mask(df, None, limit)]
     base_L = kept[[c for c in kept.columns if c.startswith("base_l")]].to_numpy()
     base_P = kept[[f"base_{o}" for o in OUTPUTS]].to_numpy()
     rows = []

@@ -8,10 +8,11 @@ adds seeded Gaussian noise to every cable length and settles the robot in MuJoCo
 import numpy as np
 import pandas as pd
 
-from cablefk.fk import OUTPUTS, dataset_arrays
-from cablefk.io import atomic_path, rule_log
-from cablefk.robot import Robot
-from cablefk.sim import SimParams, settle_many
+from cablefk.data.dataset import dataset_arrays
+from cablefk.files import atomic_path, rule_log
+from cablefk.learn.fk import OUTPUTS
+from cablefk.model.robot import Robot
+from cablefk.physics.sim import SimParams, settle_many
 
 STAGE = {"test": 52, "train": 53}  # separate random streams for the two parts
 

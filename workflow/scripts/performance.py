@@ -3,7 +3,8 @@
 import pandas as pd
 import yaml
 
-from cablefk import comparison, io
+from cablefk import files
+from cablefk.report import comparison
 
 
 def main(sm) -> None:
@@ -23,11 +24,11 @@ def main(sm) -> None:
                      "meets_goal": bool(comparison.OPS[op](value, target)),
                      "source": g["source"]})
     table = pd.DataFrame(rows)
-    io.write_table(table, sm.output.csv, title="Performance against the project's goals",
+    files.write_table(table, sm.output.csv, title="Performance against the project's goals",
                    notes="Each value is read from the benchmark table named in `source`, "
                          "written in the same run; ratios compare methods measured side by "
                          "side. Timings come from a shared 2-core machine: compare ratios.")
 
 
-with io.rule_log(snakemake):  # noqa: F821
+with files.rule_log(snakemake):  # noqa: F821
     main(snakemake)  # noqa: F821

@@ -8,9 +8,10 @@ import time
 import numpy as np
 import pandas as pd
 
-from cablefk.control import PDController, TrackingResult, TrackingSetup, track
-from cablefk.fk import FKModel, dataset_arrays
-from cablefk.io import rule_log, write_table
+from cablefk.control.loop import PDController, TrackingResult, TrackingSetup, track
+from cablefk.data.dataset import dataset_arrays
+from cablefk.files import rule_log, write_table
+from cablefk.learn.fk import FKModel
 
 
 def per_call_us(fn, inputs) -> np.ndarray:

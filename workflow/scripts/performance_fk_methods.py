@@ -7,9 +7,11 @@ import time
 import numpy as np
 import pandas as pd
 
-from cablefk import io, sim, statics, workspace
-from cablefk.fk import FKModel
-from cablefk.robot import Robot, rotation
+from cablefk import files
+from cablefk.data import dataset
+from cablefk.learn.fk import FKModel
+from cablefk.model.robot import Robot, rotation
+from cablefk.physics import sim, statics
 
 #: Stage id of this table in the seed tree: SeedSequence([config seed, STAGE]).
 STAGE = 402
@@ -123,15 +125,15 @@ def main(sm) -> None:
     params = statics.StaticsParams.from_config(sm.params.statics)
     cfg = sm.params.benchmarks
     frame = pd.read_parquet(sm.input.dataset)
-    mask = workspace.kept_mask(frame, np.deg2rad(sm.params.angle_limit_deg))
+    mask = dataset.kept_mask(frame, sm.params.angle_limit_deg)
     if "split" in frame and (mask & (frame["split"] == "test").to_numpy()).any():
         mask &= (frame["split"] == "test").to_numpy()
     rows = np.flatnonzero(mask)
     rng = np.random.default_rng(np.random.SeedSequence([int(sm.params.seed), STAGE]))
     rows = np.sort(rng.choice(rows, size=min(int(cfg["fk_methods_samples"]), len(rows)),
                               replace=False))
-    L = frame[workspace.length_columns(robot.n_cables)].to_numpy(float)[rows]
-    truth = frame[workspace.POSE_COLUMNS].to_numpy(float)[rows]
+    L = frame[dataset.length_columns(robot.n_cables)].to_numpy(float)[rows]
+    truth = frame[list(dataset.POSE_COLUMNS)].to_numpy(float)[rows]
     reps = int(cfg["batch_repeats"])
     out = (optimisation_rows(robot, params, L, truth)
            + socp_rows(robot, params, L, truth, reps)
@@ -162,9 +164,9 @@ def main(sm) -> None:
         f"settling MuJoCo. Against the control period of {cycle:.3g} ms (control.rate "
         f"{sm.params.control_rate:g} Hz): {verdict}. The fixed-"
         f"orientation SOCP is fast but needs the orientation, which the FK problem does not give.")
-    io.write_table(table, sm.output.csv, md_path=sm.output.md,
+    files.write_table(table, sm.output.csv, md_path=sm.output.md,
                    title="Per-query time of the FK methods", notes=notes)
 
 
-with io.rule_log(snakemake):  # noqa: F821
+with files.rule_log(snakemake):  # noqa: F821
     main(snakemake)  # noqa: F821

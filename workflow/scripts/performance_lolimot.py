@@ -5,12 +5,13 @@ import json
 import numpy as np
 import pandas as pd
 
-from cablefk import kernel
-from cablefk.baselines import time_batch, time_single_queries
-from cablefk.fk import FKModel, dataset_arrays
-from cablefk.io import rule_log, write_table
-from cablefk.robot import Robot
-from cablefk.statics import StaticsParams, lowest_equilibrium
+from cablefk.data.dataset import dataset_arrays
+from cablefk.files import rule_log, write_table
+from cablefk.learn import kernel
+from cablefk.learn.baselines import time_batch, time_single_queries
+from cablefk.learn.fk import FKModel
+from cablefk.model.robot import Robot
+from cablefk.physics.statics import StaticsParams, lowest_equilibrium
 
 EQ5_QUERIES = 5  # eq. 5 multi-start solves timed (each takes ~0.1 s)
 
@@ -53,8 +54,9 @@ def main() -> None:
                            for k, v in timing["fit_seconds"].items() if k.startswith("improved_k"))
     notes = f"""
     Measured in one run on this machine (2 shared cores; timings are noisy, ratios are the point).
-    `backend`: `c` is the compiled query (`cablefk.kernel`, `src/cablefk/_fastfk.c`), `numpy` the
-    fallback. `single_query_us`: median of {sm.params.baselines['timing_repeats']} one-sample
+    `backend`: `c` is the compiled query (`cablefk.learn.kernel`,
+    `src/cablefk/learn/_fastfk.c`), `numpy` the fallback. `single_query_us`: median of
+    {sm.params.baselines['timing_repeats']} one-sample
     `FKModel.predict` calls (all 6 outputs, in-process). `batch_per_s`: samples per second of one
     batched call on >= 200,000 rows split over `batch_threads` threads (this rule's Snakemake
     threads); `batch_1_thread_per_s` the same call on one thread. `train_s`: wall time to fit

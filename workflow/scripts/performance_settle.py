@@ -1,7 +1,7 @@
 """Rule performance_settle: ms per sample of three ways to the rest pose, on the same samples.
 
 (a) MuJoCo settling with continuation along the sweep, (b) MuJoCo settling of every sample
-from rest, (c) a single-start SLSQP solve of eq. 5 (cablefk.statics.lowest_equilibrium,
+from rest, (c) a single-start SLSQP solve of eq. 5 (cablefk.physics.statics.lowest_equilibrium,
 starts=1). The samples are consecutive commanded points from the middle of the middle
 layer. Timings interleave the methods over a few repeats and report the median, so the
 ratio (c)/(a) is measured side by side in one run.
@@ -12,8 +12,10 @@ import time
 import numpy as np
 import pandas as pd
 
-from cablefk import io, sim, statics, sweeps
-from cablefk.robot import Robot, rotation
+from cablefk import files
+from cablefk.data import sweeps
+from cablefk.model.robot import Robot, rotation
+from cablefk.physics import sim, statics
 
 REPEATS = 3
 
@@ -91,11 +93,11 @@ the middle layer. Differences are against (a): COM distance, and rotation angle 
 minima ({int(neutral.sum())} neutral samples, whose angles are not set by the lengths, are
 compared by position only); "differing" counts samples beyond 0.05 mm or 0.05 deg. MuJoCo
 settling: fictitious-mass relaxation (speedup {settler.speedup:.0f}), then Newton refinement
-to the KKT point of eq. 5 (see cablefk.sim).
+to the KKT point of eq. 5 (see cablefk.physics.sim).
 """
-    io.write_table(table, sm.output.csv, title="Settling performance", notes=notes,
+    files.write_table(table, sm.output.csv, title="Settling performance", notes=notes,
                    md_path=sm.output.md)
 
 
-with io.rule_log(snakemake):  # noqa: F821
+with files.rule_log(snakemake):  # noqa: F821
     main(snakemake)  # noqa: F821

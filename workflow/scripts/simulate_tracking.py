@@ -7,12 +7,12 @@ angles). Every case logs the controller's FK estimate beside the true pose (the 
 logs its own model's).
 """
 
-import numpy as np
 import pandas as pd
 
-from cablefk.control import TrackingSetup, track
-from cablefk.fk import FKModel, dataset_arrays
-from cablefk.io import rule_log
+from cablefk.control.loop import TrackingSetup, track
+from cablefk.data.dataset import dataset_arrays
+from cablefk.files import rule_log
+from cablefk.learn.fk import FKModel
 
 FEEDBACK = {"closed_loop_fk": ("estimate", "model"), "closed_loop_fk_paper": ("estimate", "paper"),
             "closed_loop_perfect": ("true", "model"), "open_loop": ("open_loop", "model")}
@@ -22,7 +22,7 @@ def main(sm) -> None:
     setup = TrackingSetup.from_config(sm.params.robot, sm.params.control, sm.params.sim)
     models = {"model": FKModel.load(sm.input.model), "paper": FKModel.load(sm.input.paper)}
     L, P = dataset_arrays(pd.read_parquet(sm.input.dataset), "train",
-                          np.deg2rad(sm.params.angle_limit_deg))
+                          sm.params.angle_limit_deg)
     length_box, position_box = setup.training_boxes(L, P)
     for case, path in zip(sm.params.cases, sm.output.logs, strict=True):
         feedback, which = FEEDBACK[case]

@@ -5,8 +5,8 @@ import json
 import numpy as np
 import pandas as pd
 
-from cablefk import io
-from cablefk.robot import Robot
+from cablefk import files
+from cablefk.model.robot import Robot
 
 
 def used_value(robot_cfg: dict, key: str):
@@ -36,12 +36,12 @@ def main(sm) -> None:
                                               "reports/assumptions.md",
         })
     table = pd.DataFrame(rows)
-    io.write_table(table, sm.output.csv, title="Table 1: geometry and mass of the robot",
+    files.write_table(table, sm.output.csv, title="Table 1: geometry and mass of the robot",
                    notes="`printed` is Table 1 of the paper as extracted; `used` is config.yaml "
                          "in SI units. Printed a3 = a4 leaves a corner missing and a2 has the "
                          "sign pattern of b3; the erratum gives each anchor the xy sign pattern "
                          "of its attachment (docs/PAPER.md section 4).")
 
 
-with io.rule_log(snakemake):  # noqa: F821
+with files.rule_log(snakemake):  # noqa: F821
     main(snakemake)  # noqa: F821

@@ -3,9 +3,9 @@
 import numpy as np
 import pandas as pd
 
-from cablefk.control import TrackingResult
-from cablefk.fk import dataset_arrays
-from cablefk.io import rule_log, write_table
+from cablefk.control.loop import TrackingResult
+from cablefk.data.dataset import dataset_arrays
+from cablefk.files import rule_log, write_table
 
 FEEDBACK = {
     "closed_loop_fk": "FK model results/fk_model.json (the controller's)",
@@ -18,7 +18,7 @@ FEEDBACK = {
 def main(sm) -> None:
     published = pd.read_csv(sm.input.published).set_index("id")["value"]
     _, poses = dataset_arrays(pd.read_parquet(sm.input.dataset),
-                              angle_limit=np.deg2rad(sm.params.angle_limit_deg))
+                              angle_limit_deg=sm.params.angle_limit_deg)
     box = np.ptp(poses[:, :3], axis=0)
     extent = float(np.linalg.norm(box))
 
@@ -40,7 +40,8 @@ def main(sm) -> None:
     {helix['t_end']} rad in {helix['duration']} s ({helix['time_law']} time law), then
     {sm.params.control['hold']} s at the end point; PD kp = {sm.params.control['kp']} 1/s,
     kd = {sm.params.control['kd']}, {sm.params.control['rate']} Hz, feedforward
-    {sm.params.control['feedforward']}. Plant: the MuJoCo rigid body of cablefk.sim stepped in time.
+    {sm.params.control['feedforward']}. Plant: the MuJoCo rigid body of cablefk.physics.sim
+    stepped in time.
     Errors are the distance between the true and the desired position over every tick
     (`final` at the last tick). `fk_max_error_mm`: the largest distance between the FK model's
     estimate and the true position in the run. `max_error_pct` is relative to the workspace

@@ -3,9 +3,10 @@
 import numpy as np
 import pandas as pd
 
-from cablefk.fk import OUTPUTS, dataset_arrays, train_models
-from cablefk.io import rule_log, write_json
-from cablefk.robot import Robot
+from cablefk.data.dataset import dataset_arrays
+from cablefk.files import rule_log, write_json
+from cablefk.learn.fk import OUTPUTS, train_models
+from cablefk.model.robot import Robot
 
 #: Stage id of this rule's random draws (validation split), see docs/CONTRIBUTING.md.
 STAGE = 5
@@ -15,7 +16,7 @@ sm = snakemake  # noqa: F821
 
 def main() -> None:
     robot = Robot.from_config(sm.params.robot)
-    limit = np.deg2rad(sm.params.angle_limit_deg)
+    limit = sm.params.angle_limit_deg  # deg
     L, poses = dataset_arrays(pd.read_parquet(sm.input.dataset), "train", limit)
     # Off-manifold samples (offmanifold.train_augment) go to the improved model only.
     extra = (dataset_arrays(pd.read_parquet(sm.input.augment), None, limit)

@@ -13,8 +13,10 @@ import numpy as np
 import pandas as pd
 from tqdm import tqdm
 
-from cablefk import io, sim, statics, workspace
-from cablefk.robot import Robot
+from cablefk import files
+from cablefk.data import dataset
+from cablefk.model.robot import Robot
+from cablefk.physics import sim, statics, uniqueness
 
 #: Stage id of this study in the seed tree: SeedSequence([config seed, STAGE]).
 STAGE = 401
@@ -93,29 +95,29 @@ def main(sm) -> None:
     params = statics.StaticsParams.from_config(sm.params.statics)
     params = dataclasses.replace(params, start_angle=float(np.deg2rad(cfg["start_angle_deg"])))
     limit = float(np.deg2rad(sm.params.angle_limit_deg))
-    settings = workspace.UniquenessSettings(
+    settings = uniqueness.UniquenessSettings(
         starts=int(cfg["starts"]), releases=int(cfg["releases"]),
         release_angle=float(np.deg2rad(cfg["release_angle_deg"])), workspace_angle=limit,
         match_tol=float(cfg["match_tol_m"]))
     frame = pd.read_parquet(sm.input.dataset)
-    rows = np.flatnonzero(workspace.kept_mask(frame, limit))
+    rows = np.flatnonzero(dataset.kept_mask(frame, sm.params.angle_limit_deg))
     seed = np.random.SeedSequence([int(sm.params.seed), STAGE])
     pick_seed, study_seed = seed.spawn(2)
     count = min(int(cfg["n_length_sets"]), len(rows))
     chosen = np.sort(np.random.default_rng(pick_seed).choice(rows, size=count, replace=False))
-    lengths = frame[workspace.length_columns(robot.n_cables)].to_numpy(float)[chosen]
+    lengths = frame[dataset.length_columns(robot.n_cables)].to_numpy(float)[chosen]
     factory = functools.partial(sim.Settler, params=sim.SimParams.from_config(sm.params.sim))
-    table = workspace.uniqueness_study(
+    table = uniqueness.uniqueness_study(
         robot, lengths, study_seed, settings, params, factory, workers=sm.threads,
         progress=lambda it: tqdm(it, total=count, file=sys.stderr, desc="uniqueness",
                                  mininterval=10))
-    table.insert(1, "sample_id", workspace.sample_ids(frame)[chosen])
+    table.insert(1, "sample_id", dataset.sample_ids(frame)[chosen])
     table.to_parquet(sm.output.sets, index=False)
-    summary = workspace.summarise_uniqueness(table, settings)
-    io.write_table(summary, sm.output.csv, md_path=sm.output.md,
+    summary = uniqueness.summarise_uniqueness(table, settings)
+    files.write_table(summary, sm.output.csv, md_path=sm.output.md,
                    title="Uniqueness of the lowest equilibrium (claim C3)",
                    notes=verdict(table, cfg, sm.params.angle_limit_deg))
 
 
-with io.rule_log(snakemake):  # noqa: F821
+with files.rule_log(snakemake):  # noqa: F821
     main(snakemake)  # noqa: F821

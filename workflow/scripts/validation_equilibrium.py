@@ -9,8 +9,10 @@ import sys
 import numpy as np
 import pandas as pd
 
-from cablefk import io, statics, workspace
-from cablefk.robot import Robot
+from cablefk import files
+from cablefk.data import dataset
+from cablefk.model.robot import Robot
+from cablefk.physics import statics
 
 
 def stats(values: np.ndarray, scale: float) -> list[float]:
@@ -49,25 +51,25 @@ def main(sm) -> None:
     val = sm.params.validation
     frame = pd.read_parquet(sm.input.dataset)
     n = robot.n_cables
-    conv = workspace.converged_mask(frame)
-    kept = workspace.kept_mask(frame, np.deg2rad(sm.params.angle_limit_deg))
+    conv = dataset.converged_mask(frame)
+    kept = dataset.kept_mask(frame, sm.params.angle_limit_deg)
     rows = np.flatnonzero(conv)
     solver = statics.socp_solver(robot, val["backend"], params)
     res = statics.validate_rest_poses(
-        robot, frame[workspace.length_columns(n)].to_numpy(float)[rows],
-        frame[workspace.POSE_COLUMNS].to_numpy(float)[rows],
-        frame[workspace.tension_columns(n)].to_numpy(float)[rows], solver)
+        robot, frame[dataset.length_columns(n)].to_numpy(float)[rows],
+        frame[list(dataset.POSE_COLUMNS)].to_numpy(float)[rows],
+        frame[dataset.tension_columns(n)].to_numpy(float)[rows], solver)
     # The timing goes to the log (stderr), not into the table: the table stays byte-stable.
     print(f"validation: {len(rows)} SOCPs via {val['backend']}, "
           f"{1e3 * res['seconds'].mean():.3f} ms each", file=sys.stderr)
-    ids = workspace.sample_ids(frame)[rows]
+    ids = dataset.sample_ids(frame)[rows]
     errors = pd.DataFrame({"sample_id": ids, "status": res["status"],
                            "position_error_m": res["position_error_m"],
                            "tension_error_n": res["tension_error_n"],
                            "n_taut_socp": res["n_taut_socp"]})
     # A cable is disputed when it is at its length for the SOCP but carries no simulator
     # tension, or the other way round; such cables carry (almost) no load either way.
-    sim_tension = frame[workspace.tension_columns(n)].to_numpy(float)[rows]
+    sim_tension = frame[dataset.tension_columns(n)].to_numpy(float)[rows]
     disputed = res["taut"] != (sim_tension > 0)
     errors["taut_agrees"] = ~disputed.any(axis=1)
     errors["disputed_tension_n"] = np.where(
@@ -95,10 +97,10 @@ def main(sm) -> None:
         f"a disputed cable is one at its length with (almost) no tension, whose largest "
         f"tension either way is listed.\n\n"
         f"Failing samples ({len(failing)}): {listed or 'none'}.")
-    io.write_table(table, sm.output.csv, md_path=sm.output.md,
+    files.write_table(table, sm.output.csv, md_path=sm.output.md,
                    title="Validation of the dataset equilibria by the fixed-orientation SOCP",
                    notes=notes)
 
 
-with io.rule_log(snakemake):  # noqa: F821
+with files.rule_log(snakemake):  # noqa: F821
     main(snakemake)  # noqa: F821

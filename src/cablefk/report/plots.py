@@ -12,7 +12,7 @@ matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt  # noqa: E402
 
-from cablefk import io  # noqa: E402
+from cablefk import files  # noqa: E402
 
 STYLE = {
     "figure.dpi": 150,
@@ -39,13 +39,13 @@ def close(fig) -> None:
 
 
 def finish(fig, path: str | Path, title: str, fontsize: float = 10) -> None:
-    """Title ``fig``, lay it out tightly, save it (PNG, :func:`cablefk.io.save_figure`), close it.
+    """Title ``fig``, lay it out tightly, save it as PNG (:func:`cablefk.files.save_figure`).
 
     The end of every rule script that draws one figure with a ``suptitle``.
     """
     fig.suptitle(title, fontsize=fontsize)
     fig.tight_layout()
-    io.save_figure(fig, path)
+    files.save_figure(fig, path)
     close(fig)
 
 

@@ -1,6 +1,6 @@
 """Loading and validating ``config.yaml`` against the project's JSON schema.
 
-The schema ships inside the package (``cablefk/data/config.schema.json``) so that the
+The schema ships inside the package (``cablefk/model/config.schema.json``) so that the
 library validates a robot without knowing where the pipeline lives; the workflow's
 ``workflow/schemas/config.schema.json`` is a link to the same file.
 """
@@ -24,7 +24,7 @@ class ConfigError(ValueError):
 @cache
 def schema() -> dict[str, Any]:
     """The full config schema as a dict (JSON Schema draft 2020-12)."""
-    text = resources.files("cablefk").joinpath("data/config.schema.json").read_text()
+    text = resources.files("cablefk").joinpath("model/config.schema.json").read_text()
     return json.loads(text)
 
 

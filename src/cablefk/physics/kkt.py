@@ -1,6 +1,6 @@
 """Exact equilibria of eq. 5 near a rest pose: Newton on the KKT conditions, batched.
 
-The settler of :mod:`cablefk.sim` leaves the EE within a fraction of a millimetre of rest,
+The settler of :mod:`cablefk.physics.sim` leaves the EE within a fraction of a millimetre of rest,
 with the soft tendon limits stretched by micrometres; :func:`refine` makes the pose exact for
 the taut cables MuJoCo found. Unknowns per sample: the centre of mass ``c``, a rotation
 increment ``w`` (``R <- exp(w) R``) and the tensions ``lam``; equations: force and torque
@@ -18,15 +18,10 @@ Units SI; poses ``[x, y, z, alpha, beta, gamma]`` with the angles read off the r
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from cablefk.robot import Robot, angles_from_rotation, rotation
-
-if TYPE_CHECKING:
-    from cablefk.sim import SimParams
+from cablefk.model.robot import Robot, angles_from_rotation, rotation
 
 FloatArray = NDArray[np.float64]
 
@@ -157,7 +152,7 @@ def _newton(robot: Robot, c: FloatArray, rot: FloatArray, L: FloatArray, taut: N
 def residual(robot: Robot, poses: ArrayLike, lengths: ArrayLike,
              tensions: ArrayLike) -> FloatArray:
     """Dimensionless equilibrium residual of poses with tensions (as in
-    :class:`cablefk.sim.SettleResult`).
+    :class:`cablefk.physics.sim.SettleResult`).
 
     Args:
         robot: the robot.
@@ -181,7 +176,7 @@ def residual(robot: Robot, poses: ArrayLike, lengths: ArrayLike,
 
 
 def refine(robot: Robot, poses: ArrayLike, lengths: ArrayLike, taut: ArrayLike,
-           params: SimParams | None = None
+           max_shift: float = 1e-3, max_shift_deg: float = 1.0
            ) -> tuple[FloatArray, FloatArray, NDArray, NDArray, NDArray]:
     """Exact equilibria of eq. 5 near rest poses (Newton on KKT with active-set updates).
 
@@ -190,7 +185,9 @@ def refine(robot: Robot, poses: ArrayLike, lengths: ArrayLike, taut: ArrayLike,
         poses: ``(m, 6)`` approximate rest poses (for instance from MuJoCo), m and rad.
         lengths: ``(m, n)`` cable lengths, m.
         taut: ``(m, n)`` bool initial guess of the taut cables.
-        params: for ``refine_max_shift`` and ``refine_max_shift_deg``.
+        max_shift: largest accepted move of the centre of mass, m (the settler passes
+            ``SimParams.refine_max_shift``).
+        max_shift_deg: largest accepted rotation, deg (``SimParams.refine_max_shift_deg``).
 
     Returns:
         ``(poses, tensions, taut, ok, neutral)``: refined ``(m, 6)`` poses, ``(m, n)`` tensions
@@ -200,11 +197,6 @@ def refine(robot: Robot, poses: ArrayLike, lengths: ArrayLike, taut: ArrayLike,
         minimum is neutral (reduced Hessian singular), so its angles are not unique and the
         rotation shift is not checked.
     """
-    if params is None:
-        from cablefk.sim import SimParams  # not at the top: cablefk.sim imports this module
-
-        params = SimParams()
-    p = params
     p0 = np.atleast_2d(np.asarray(poses, dtype=float))
     L = np.atleast_2d(np.asarray(lengths, dtype=float))
     active = np.atleast_2d(np.asarray(taut, dtype=bool)).copy()
@@ -250,7 +242,7 @@ def refine(robot: Robot, poses: ArrayLike, lengths: ArrayLike, taut: ArrayLike,
     turn = np.degrees(_rotation_angle(np.swapaxes(rot0, 1, 2) @ rot_out))
     # At a neutral equilibrium the angles are not set by the lengths (the EE can spin about a
     # line through its centre of mass), so only the move of the centre of mass is checked.
-    ok &= (shift <= p.refine_max_shift) & ((turn <= p.refine_max_shift_deg) | ~strict)
+    ok &= (shift <= max_shift) & ((turn <= max_shift_deg) | ~strict)
     out = np.concatenate([c_out, angles_from_rotation(rot_out)], axis=1)
     # Taut means carrying load: a cable at its length with zero tension counts as slack.
     loaded &= ok[:, None]

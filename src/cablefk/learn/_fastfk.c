@@ -1,5 +1,5 @@
 /*
- * cablefk._fastfk: the compiled FK query (feature map + fused LoLiMoT), one sample or a batch.
+ * cablefk.learn._fastfk: the compiled FK query (feature map + fused LoLiMoT), one sample or a batch.
  *
  * Python builds a Kernel from the arrays of cablefk.lolimot.FusedLoLiMoT and
  * cablefk.features.Trilateration (see cablefk.kernel); this file holds no model or robot
@@ -463,7 +463,7 @@ static PyGetSetDef Kernel_getset[] = {
 
 static PyTypeObject KernelType = {
     PyVarObject_HEAD_INIT(NULL, 0)
-    .tp_name = "cablefk._fastfk.Kernel",
+    .tp_name = "cablefk.learn._fastfk.Kernel",
     .tp_doc = "Compiled FK query: feature map and fused LoLiMoT (see cablefk.lolimot).",
     .tp_basicsize = sizeof(Kernel),
     .tp_flags = Py_TPFLAGS_DEFAULT,

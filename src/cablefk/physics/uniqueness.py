@@ -1,14 +1,7 @@
-"""Workspace geometry of a hanging cable robot (eq. 6, Figs. 4-5) and the uniqueness study.
+"""The uniqueness study: is the lowest equilibrium of a length set unique (claim C3)?
 
-With cable ``i`` taut at length ``L_i`` and its attachment at distance ``|b_i|`` from the
-centre of mass (COM), the COM lies in a spherical shell about the anchor ``a_i`` with radii
-``L_i - |b_i|`` (EE folded onto the cable) to ``L_i + |b_i|`` (EE in line with it), eq. 6.
-With slack cables allowed, the COM lies in the outer balls; an equilibrium exists only if
-they intersect, and the COM rests at the lowest reachable point (docs/PAPER.md sec. 2-1).
-
-The uniqueness study (:func:`uniqueness_study`) tests the paper's claim C3 that this lowest
-point is unique: for many length sets it counts the distinct local minima of eq. 5 found from
-many starts, and releases the simulated EE from random poses inside the workspace to see
+For many length sets :func:`uniqueness_study` counts the distinct local minima of eq. 5 found
+from many starts, and releases the simulated EE from random poses inside the workspace to see
 where it comes to rest.
 
 Units SI: m, rad.
@@ -18,155 +11,17 @@ from __future__ import annotations
 
 import concurrent.futures
 import dataclasses
-from collections.abc import Callable, Sequence
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
 import pandas as pd
 from numpy.typing import ArrayLike, NDArray
 
-from cablefk import statics
-from cablefk.balls import outer_radii
-from cablefk.robot import Robot, rotation
+from cablefk.model.robot import Robot, rotation
+from cablefk.physics import statics
 
 FloatArray = NDArray[np.float64]
-
-
-# --------------------------------------------------------------------------- shells, eq. 6
-def shell_radii(robot: Robot, lengths: ArrayLike) -> tuple[FloatArray, FloatArray]:
-    """Inner and outer radii ``(n,)`` of each taut cable's COM shell (eq. 6), m.
-
-    The inner radius is clipped at 0 (an attachment farther from the COM than the cable is
-    long lets the COM reach the anchor itself).
-    """
-    lengths = robot.check_lengths(lengths)
-    arm = np.linalg.norm(robot.attachments, axis=1)
-    return np.maximum(lengths - arm, 0.0), outer_radii(robot, lengths)
-
-
-def shell_count(robot: Robot, lengths: ArrayLike, points: ArrayLike,
-                taut: bool = True) -> NDArray[np.int_]:
-    """How many cables' COM sets contain each point: ``(..., 3) -> (...)``.
-
-    Args:
-        taut: count the shells of eq. 6 (every cable taut); ``False`` counts the outer balls
-            (cables may be slack).
-    """
-    pts = np.asarray(points, dtype=float)
-    if pts.shape[-1:] != (3,):
-        raise ValueError(f"points: expected shape (..., 3), got {pts.shape}")
-    inner, outer = shell_radii(robot, lengths)
-    dist = np.linalg.norm(pts[..., None, :] - robot.anchors, axis=-1)
-    inside = dist <= outer
-    if taut:
-        inside &= dist >= inner
-    return inside.sum(axis=-1)
-
-
-def intersection_box(robot: Robot, lengths: ArrayLike, points_per_axis: int = 48,
-                     taut: bool = True, below_anchors: bool = True
-                     ) -> tuple[FloatArray, FloatArray] | None:
-    """Bounding box ``(lo, hi)`` (m) of the intersection of all shells, or None if empty.
-
-    With ``below_anchors`` only the part below the lowest anchor counts (a hanging EE).
-
-    Found by sampling a grid over the outer balls' bounding box, then padded by one grid step
-    (the intersection can be thinner than a step: use enough points).
-    """
-    _, outer = shell_radii(robot, lengths)
-    lo = (robot.anchors - outer[:, None]).max(axis=0)
-    hi = (robot.anchors + outer[:, None]).min(axis=0)
-    if below_anchors:  # the hanging branch; the mirror image above the anchors is not
-        hi[2] = min(hi[2], robot.anchors[:, 2].min())
-    if np.any(lo > hi):
-        return None
-    axes = [np.linspace(lo[k], hi[k], points_per_axis) for k in range(3)]
-    grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1)
-    inside = shell_count(robot, lengths, grid, taut) == robot.n_cables
-    if not inside.any():
-        return None
-    pts = grid[inside]
-    step = (hi - lo) / (points_per_axis - 1)
-    return np.maximum(pts.min(axis=0) - step, lo), np.minimum(pts.max(axis=0) + step, hi)
-
-
-def vertical_slice(robot: Robot, lengths: ArrayLike, y: float, x_range: Sequence[float],
-                   z_range: Sequence[float], points: int = 200,
-                   taut: bool = True) -> tuple[FloatArray, FloatArray, NDArray[np.int_]]:
-    """Shell counts on the vertical plane ``y = const``: ``(x (p,), z (p,), count (p, p))``.
-
-    ``count[j, k]`` is the number of shells holding the point ``(x[k], y, z[j])``.
-    """
-    x = np.linspace(*x_range, points)
-    z = np.linspace(*z_range, points)
-    xx, zz = np.meshgrid(x, z)
-    pts = np.stack([xx, np.full_like(xx, y), zz], axis=-1)
-    return x, z, shell_count(robot, lengths, pts, taut)
-
-
-# --------------------------------------------------------------------------- dataset rows
-#: Pose columns of the dataset (contract: m and rad).
-POSE_COLUMNS = ["x", "y", "z", "alpha", "beta", "gamma"]
-
-
-def length_columns(n: int) -> list[str]:
-    """Cable-length columns ``l1..ln`` of the dataset."""
-    return [f"l{i + 1}" for i in range(n)]
-
-
-def tension_columns(n: int) -> list[str]:
-    """Tension columns ``tension1..n`` of the dataset."""
-    return [f"tension{i + 1}" for i in range(n)]
-
-
-def sample_ids(frame: pd.DataFrame) -> NDArray[np.int_]:
-    """Stable sample ids: the ``sample_id`` column if the dataset has one, else the row."""
-    if "sample_id" in frame:
-        return frame["sample_id"].to_numpy()
-    return np.arange(len(frame))
-
-
-def converged_mask(frame: pd.DataFrame) -> NDArray[np.bool_]:
-    """Rows that settled (``converged``) with a finite pose."""
-    ok = frame["converged"].to_numpy(bool) if "converged" in frame else np.ones(len(frame), bool)
-    return ok & np.all(np.isfinite(frame[POSE_COLUMNS].to_numpy(float)), axis=1)
-
-
-def kept_mask(frame: pd.DataFrame, angle_limit: float) -> NDArray[np.bool_]:
-    """The dataset's kept samples: converged, every angle within ``angle_limit`` (rad)."""
-    angles = frame[POSE_COLUMNS[3:]].to_numpy(float)
-    with np.errstate(invalid="ignore"):
-        inside = np.all(np.abs(angles) <= angle_limit, axis=1)
-    return converged_mask(frame) & inside
-
-
-def pick_example(frame: pd.DataFrame, robot: Robot, angle_limit: float,
-                 row: int | None = None, fraction: Sequence[float] = (0.3, 0.3, 0.5)) -> int:
-    """Row index of the example of Figs. 4-5.
-
-    ``row`` if given; otherwise, among the kept samples with every cable taut, the one whose
-    rest position is nearest the point at ``fraction`` (per axis, 0 = lowest, 1 = highest)
-    of their bounding box: a generic, off-centre pose of any robot.
-    """
-    if row is not None:
-        if not 0 <= row < len(frame):
-            raise ValueError(f"workspace.example_row: {row} is outside the dataset "
-                             f"(0..{len(frame) - 1})")
-        return int(row)
-    frac = np.asarray(fraction, dtype=float)
-    if frac.shape != (3,) or np.any((frac < 0) | (frac > 1)):
-        raise ValueError(f"workspace.example_fraction: expected 3 numbers in [0, 1], "
-                         f"got {fraction}")
-    mask = kept_mask(frame, angle_limit)
-    if "n_taut" in frame:
-        all_taut = mask & (frame["n_taut"].to_numpy() == robot.n_cables)
-        mask = all_taut if all_taut.any() else mask
-    if not mask.any():
-        raise ValueError("dataset: no converged sample within the angle limit to draw")
-    rows = np.flatnonzero(mask)
-    pos = frame[POSE_COLUMNS[:3]].to_numpy(float)[rows]
-    target = pos.min(axis=0) + frac * (pos.max(axis=0) - pos.min(axis=0))
-    return int(rows[np.argmin(np.linalg.norm(pos - target, axis=1))])
 
 
 # --------------------------------------------------------------------------- release poses
@@ -240,7 +95,7 @@ class UniquenessSettings:
 
 
 #: ``settler_factory(robot) -> object with .settle(lengths, initial_pose=...)`` returning a
-#: result with ``.pose`` (6,) and ``.converged`` (cablefk.sim.SettleResult by contract).
+#: result with ``.pose`` (6,) and ``.converged`` (cablefk.physics.sim.SettleResult by contract).
 SettlerFactory = Callable[[Robot], Any]
 
 

@@ -2,9 +2,9 @@
 
 The paper trains one LoLiMoT per output (x, y, z, alpha, beta, gamma) on the cable lengths.
 :class:`FKModel` does the same and adds an optional input transform computed from the
-lengths alone (:mod:`cablefk.features`), e.g. the zero-angle trilaterated position, which
+lengths alone (:mod:`cablefk.learn.features`), e.g. the zero-angle trilaterated position, which
 the ``improved`` model uses. All six regressors share the input, so one query evaluates
-them together (:class:`cablefk.lolimot.FusedLoLiMoT`).
+them together (:class:`cablefk.learn.lolimot.FusedLoLiMoT`).
 
 Units: lengths in m; pose ``[x, y, z]`` in m and ``[alpha, beta, gamma]`` in rad.
 """
@@ -19,16 +19,18 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from cablefk import features as _features
-from cablefk import kernel as _kernel
-from cablefk.io import write_json
-from cablefk.lolimot import FusedLoLiMoT, LoLiMoTRegressor
-from cablefk.robot import Robot, check_lengths
+from cablefk.data.dataset import POSE_COLUMNS
+from cablefk.files import write_json
+from cablefk.learn import features as _features
+from cablefk.learn import kernel as _kernel
+from cablefk.learn.lolimot import FusedLoLiMoT, LoLiMoTRegressor
+from cablefk.model.robot import Robot, check_lengths
 
 FloatArray = NDArray[np.float64]
 
 #: Output order and units of every FK model.
-OUTPUTS = ("x", "y", "z", "alpha", "beta", "gamma")
+#: The model's outputs, in order: the dataset's pose columns.
+OUTPUTS = POSE_COLUMNS
 UNITS = ("m", "m", "m", "rad", "rad", "rad")
 FORMAT = "cablefk.fk/1"
 
@@ -50,7 +52,7 @@ class FKModel:
 
     Args:
         n_neurons: maximum neurons per output, one int for all or six (x..gamma).
-        features: input set, one of :data:`cablefk.features.FEATURE_SETS`
+        features: input set, one of :data:`cablefk.learn.features.FEATURE_SETS`
             (``"lengths"`` is the paper's).
         robot: the robot, needed by every feature set except ``"lengths"`` (stored in the
             model file so that it loads alone).
@@ -81,7 +83,7 @@ class FKModel:
         self._k_sigma = [float(k) for k in ks]
         self.models: list[LoLiMoTRegressor] = []
         self._fused: FusedLoLiMoT | None = None
-        self._query = None  # the compiled query (cablefk.kernel), None on the numpy path
+        self._query = None  # the compiled query (cablefk.learn.kernel), None on the numpy path
         self._n_lengths = None if robot is None else robot.n_cables
 
     def _set_models(self, models: list[LoLiMoTRegressor]) -> None:
@@ -91,7 +93,11 @@ class FKModel:
         self._build_query()
 
     def _build_query(self) -> None:
-        self._query = _kernel.build(self._fused, self._transform, self._n_lengths, name="L")
+        f, tr = self._fused, self._transform
+        self._query = _kernel.build(
+            f.centre, f.inv2, f.W, f.offsets, kind="lengths" if tr is None else tr.kind,
+            tri=None if tr is None or tr.tri is None else tr.tri.packed(),
+            n_in=self._n_lengths, name="L")
 
     def __getstate__(self) -> dict[str, Any]:
         state = dict(self.__dict__)
@@ -112,7 +118,7 @@ class FKModel:
 
     # ---------------------------------------------------------------- fitting
     def _lengths(self, L: ArrayLike, name: str) -> FloatArray:
-        """Lengths of shape (n,) or (m, n), checked (see :func:`cablefk.robot.check_lengths`)."""
+        """Lengths of shape (n,) or (m, n), checked (:func:`cablefk.model.robot.check_lengths`)."""
         return check_lengths(L, self.n_cables, name, max_ndim=2)
 
     def _poses(self, poses: ArrayLike, m: int, name: str) -> FloatArray:
@@ -219,9 +225,9 @@ class FKModel:
     def predict(self, L: ArrayLike, threads: int | None = None) -> FloatArray:
         """Pose ``(6,)`` for lengths ``(n,)``, or poses ``(m, 6)`` for lengths ``(m, n)``.
 
-        Units: m and rad. Compiled where the extension is built (:mod:`cablefk.kernel`):
+        Units: m and rad. Compiled where the extension is built (:mod:`cablefk.learn.kernel`):
         one sample in about 2 us, a batch split over ``threads`` (default
-        :func:`cablefk.kernel.default_threads`). Else numpy, one thread.
+        :func:`cablefk.learn.kernel.default_threads`). Else numpy, one thread.
         """
         fused = self._fused
         if fused is None:
@@ -277,36 +283,6 @@ class FKModel:
 
 
 # ------------------------------------------------------------------ datasets and errors
-def length_columns(df) -> list[str]:
-    """The cable-length columns ``l1..ln`` of a dataset frame, in cable order."""
-    cols = [c for c in df.columns if c.startswith("l") and c[1:].isdigit()]
-    if not cols:
-        raise ValueError("dataset: no cable-length columns l1..ln")
-    return sorted(cols, key=lambda c: int(c[1:]))
-
-
-def dataset_arrays(df, split: str | None = None, angle_limit: float | None = None
-                   ) -> tuple[FloatArray, FloatArray]:
-    """Lengths ``(m, n)`` (m) and poses ``(m, 6)`` (m, rad) of the kept samples of a dataset.
-
-    Kept: ``converged`` (if the column exists), a finite pose, and every angle within
-    ``angle_limit`` (rad, if given). ``split`` selects rows whose ``split`` column equals it.
-    """
-    mask = np.ones(len(df), dtype=bool)
-    if split is not None:
-        if "split" not in df.columns:
-            raise ValueError("dataset: no 'split' column")
-        mask &= (df["split"] == split).to_numpy()
-    if "converged" in df.columns:
-        mask &= df["converged"].to_numpy(dtype=bool)
-    L = df[length_columns(df)].to_numpy(dtype=float)[mask]
-    P = df[list(OUTPUTS)].to_numpy(dtype=float)[mask]
-    keep = np.isfinite(P).all(axis=1) & np.isfinite(L).all(axis=1)
-    if angle_limit is not None:
-        keep &= np.all(np.abs(P[:, 3:]) <= angle_limit + 1e-12, axis=1)
-    return L[keep], P[keep]
-
-
 #: Display units of the error tables: positions in mm, angles in deg.
 DISPLAY = {"x": ("mm", 1e3), "y": ("mm", 1e3), "z": ("mm", 1e3),
            "alpha": ("deg", 180 / np.pi), "beta": ("deg", 180 / np.pi),

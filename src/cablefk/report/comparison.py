@@ -36,7 +36,7 @@ from typing import Any
 
 import pandas as pd
 
-from cablefk.assumptions import config_value
+from cablefk.report.assumptions import config_value
 
 VERDICTS = ("reproduced", "better", "worse", "differs", "not reproducible here")
 OPS: dict[str, Callable[[float, float], bool]] = {

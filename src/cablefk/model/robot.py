@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from cablefk import config as _config
+from cablefk.model import config as _config
 
 FloatArray = NDArray[np.float64]
 

@@ -2,7 +2,7 @@
 
 ``collect`` builds the record a rule writes to ``reports/provenance.json``. The wall time of a
 whole rebuild from nothing can only be known once the run is over, so ``make reproduce`` adds
-it afterwards with ``python -m cablefk.provenance stamp`` (and keeps the last full rebuild's
+it afterwards with ``python -m cablefk.report.provenance stamp`` (and keeps the last full rebuild's
 value when a partial rerun rewrites the file).
 """
 
@@ -22,7 +22,7 @@ from typing import Any
 
 import pandas as pd
 
-from cablefk import io
+from cablefk import files
 
 PACKAGES = ("cablefk", "numpy", "scipy", "pandas", "pyarrow", "matplotlib", "mujoco", "cvxpy",
             "clarabel", "scikit-learn", "snakemake", "jsonschema", "pyyaml")
@@ -117,13 +117,13 @@ def record_full_rebuild(path: str | Path, started: float, repo: str | Path = "."
     wall = time.time() - started
     if not 0 < wall < 30 * 86400:
         raise ValueError(f"started: {started} is not a start time of this run (epoch seconds)")
-    io.write_json({"full_rebuild_wall_s": round(wall, 1),
+    files.write_json({"full_rebuild_wall_s": round(wall, 1),
                    "date": time.strftime("%Y-%m-%d", time.gmtime()), "git": git_commit(repo),
                    "cpus": os.cpu_count()}, path)
 
 
 def main(argv: list[str] | None = None) -> None:
-    parser = argparse.ArgumentParser(prog="python -m cablefk.provenance")
+    parser = argparse.ArgumentParser(prog="python -m cablefk.report.provenance")
     sub = parser.add_subparsers(dest="command", required=True)
     st = sub.add_parser("full-rebuild", help="record the wall time of a run from nothing")
     st.add_argument("path")

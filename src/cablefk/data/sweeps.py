@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from cablefk.robot import Robot
+from cablefk.model.robot import Robot
 
 FloatArray = NDArray[np.float64]
 

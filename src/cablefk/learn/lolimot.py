@@ -22,7 +22,7 @@ mu_b)`` in O(N) instead of being recomputed. Prediction folds the input normalis
 the Gaussians into one quadratic form: ``log mu = Q @ [u^2, 1, u]``, so any number of
 models sharing one input (the six outputs of the FK model) is evaluated with a handful of
 fused numpy operations (:class:`FusedLoLiMoT`). Where the C extension is built, the same
-sums run compiled instead (:mod:`cablefk.kernel`: centred Gaussians, each output shifted by
+sums run compiled instead (:mod:`cablefk.learn.kernel`: centred Gaussians, each output shifted by
 its largest log-validity), about ten times faster.
 """
 
@@ -40,7 +40,7 @@ from numpy.typing import ArrayLike, NDArray
 from sklearn.base import BaseEstimator, RegressorMixin
 from sklearn.utils.validation import check_is_fitted, validate_data
 
-from cablefk import kernel as _kernel
+from cablefk.learn import kernel as _kernel
 
 FloatArray = NDArray[np.float64]
 
@@ -277,7 +277,7 @@ class LoLiMoTRegressor(RegressorMixin, BaseEstimator):
 
     def save(self, path: str | Path) -> None:
         """Write the fitted model as JSON (atomically)."""
-        from cablefk.io import write_json
+        from cablefk.files import write_json
 
         write_json(self.to_dict(), path)
 
@@ -468,7 +468,7 @@ class FusedLoLiMoT:
     folded in), so one sample costs a few numpy calls whatever the number of models:
     ``e = exp(Q @ z)``, ``t = BT @ e`` (per-model sums of ``mu`` and ``mu * w``), and
     ``y = ([1, x] @ S) / den``. Where the C extension is built, :meth:`predict_one` and
-    :meth:`predict` use the compiled kernel of :mod:`cablefk.kernel` instead (built from
+    :meth:`predict` use the compiled kernel of :mod:`cablefk.learn.kernel` instead (built from
     ``centre``, ``inv2``, ``W`` and ``offsets``); :meth:`predict_numpy` stays the numpy path.
 
     Args:
@@ -515,7 +515,8 @@ class FusedLoLiMoT:
         self._WT = np.ascontiguousarray(self.W.T)
         self._G = np.zeros((K, n_out))
         self._G[np.arange(K), self.owner] = 1.0
-        self._kernel = _kernel.build(self)  # the compiled path (None without the extension)
+        # the compiled path (None without the extension)
+        self._kernel = _kernel.build(self.centre, self.inv2, self.W, self.offsets)
 
     def __getstate__(self) -> dict[str, Any]:
         state = dict(self.__dict__)
@@ -524,12 +525,12 @@ class FusedLoLiMoT:
 
     def __setstate__(self, state: dict[str, Any]) -> None:
         self.__dict__.update(state)
-        self._kernel = _kernel.build(self)
+        self._kernel = _kernel.build(self.centre, self.inv2, self.W, self.offsets)
 
     def predict_one(self, x: ArrayLike) -> FloatArray:
         """Outputs ``(n_outputs,)`` for one input ``x`` (p,).
 
-        Compiled (:mod:`cablefk.kernel`) where the extension is built, else about ten numpy
+        Compiled (:mod:`cablefk.learn.kernel`) where the extension is built, else about ten numpy
         calls whatever the number of models (see class doc).
         """
         if self._kernel is not None:
@@ -567,7 +568,7 @@ class FusedLoLiMoT:
     def predict(self, X: ArrayLike, threads: int | None = None) -> FloatArray:
         """Outputs ``(m, n_outputs)`` for inputs ``X`` (m, p).
 
-        Compiled and split over ``threads`` (default :func:`cablefk.kernel.default_threads`)
+        Compiled and split over ``threads`` (default :func:`cablefk.learn.kernel.default_threads`)
         where the extension is built; else numpy in blocks of rows, on one thread.
         """
         X = np.asarray(X, dtype=np.float64)

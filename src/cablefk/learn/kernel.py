@@ -1,8 +1,8 @@
 """The compiled FK query: an FK model's feature map and fused LoLiMoT evaluated in C.
 
-``cablefk._fastfk`` (``src/cablefk/_fastfk.c``) is built by ``pip install`` wherever a C
-compiler is present; it computes exactly what :class:`cablefk.lolimot.FusedLoLiMoT` and
-:mod:`cablefk.features` compute in numpy (to ~1e-14 relative: its own vectorised ``exp``
+``cablefk.learn._fastfk`` (``src/cablefk/learn/_fastfk.c``) is built by ``pip install`` wherever a C
+compiler is present; it computes exactly what :class:`cablefk.learn.lolimot.FusedLoLiMoT` and
+:mod:`cablefk.learn.features` compute in numpy (to ~1e-14 relative: its own vectorised ``exp``
 and summation order), for one sample or a batch, and releases the GIL so that a batch can
 be shared by threads. Without the extension every model falls back to the numpy path.
 
@@ -17,19 +17,15 @@ from __future__ import annotations
 import os
 from collections.abc import Sequence
 from concurrent.futures import ThreadPoolExecutor
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-if TYPE_CHECKING:
-    from cablefk.features import FeatureMap
-    from cablefk.lolimot import FusedLoLiMoT
-
 FloatArray = NDArray[np.float64]
 
 try:
-    from cablefk import _fastfk
+    from cablefk.learn import _fastfk
 except ImportError:  # built without a C compiler: the numpy path serves
     _fastfk = None
 if os.environ.get("CABLEFK_NO_EXTENSION", "0") not in ("", "0"):
@@ -45,27 +41,31 @@ MODES = {"lengths": 0, "trilateration": 1, "trilateration+lengths": 2}
 MIN_ROWS_PER_THREAD = 5000
 
 
-def build(fused: FusedLoLiMoT, features: FeatureMap | None = None, n_in: int | None = None,
+def build(centre: FloatArray, inv2: FloatArray, W: FloatArray, offsets: NDArray[np.intc],
+          kind: str = "lengths", tri: FloatArray | None = None, n_in: int | None = None,
           name: str = "x") -> Any | None:
-    """The C kernel of ``fused`` behind ``features`` (None: the identity), or None without C.
+    """The C kernel of fused LoLiMoT arrays behind a feature map, or None without C.
 
     Args:
-        fused: the fused LoLiMoT models.
-        features: the input transform in front of them (``None``: inputs are the features).
-        n_in: inputs per sample (cable lengths); needed with ``features``.
+        centre, inv2, W, offsets: the arrays of :class:`cablefk.learn.lolimot.FusedLoLiMoT`
+            (``(k, p)`` centres and inverse squared widths, ``(k, p + 1)`` local weights,
+            ``(outputs + 1,)`` neuron offsets per output).
+        kind: the feature map in front (:data:`MODES`); ``"lengths"``: inputs are features.
+        tri: ``Trilateration.packed()`` for the other kinds.
+        n_in: inputs per sample (cable lengths); default: the feature count.
         name: the input's name in the kernel's error messages.
     """
     if _fastfk is None:
         return None
-    kind = "lengths" if features is None else features.kind
-    n = fused.n_features if features is None else int(n_in)
-    if kind == "lengths" and n != fused.n_features:
-        raise ValueError(f"n_in: {n} inputs feed {fused.n_features} features")
-    tri = np.zeros(0) if kind == "lengths" else features.tri.packed()
-    return _fastfk.Kernel(MODES[kind], n, tri, fused.offsets.astype(np.intc),
-                          np.ascontiguousarray(fused.centre.T),
-                          np.ascontiguousarray(-0.5 * fused.inv2.T),
-                          np.ascontiguousarray(fused.W.T), name)
+    n_features = centre.shape[1]
+    n = n_features if n_in is None else int(n_in)
+    if kind == "lengths" and n != n_features:
+        raise ValueError(f"n_in: {n} inputs feed {n_features} features")
+    packed = np.zeros(0) if kind == "lengths" else np.asarray(tri, dtype=float)
+    return _fastfk.Kernel(MODES[kind], n, packed, np.asarray(offsets).astype(np.intc),
+                          np.ascontiguousarray(centre.T),
+                          np.ascontiguousarray(-0.5 * inv2.T),
+                          np.ascontiguousarray(W.T), name)
 
 
 def default_threads() -> int:

@@ -3,7 +3,7 @@
 The paper's hardware run (section 5, Figs. 15-16) cannot be repeated here, so its role is
 played by a plant that differs from the model the FK network learned. Each imperfection has
 a magnitude; zero turns it off, and with every one off :class:`EmulatedPlant` is exactly the
-nominal :class:`cablefk.control.MujocoPlant`.
+nominal :class:`cablefk.control.plant.MujocoPlant`.
 
 - **Elastic cables** (``cable_axial_stiffness`` ``EA``, N): cable ``i`` of length ``L_i`` is a
   spring of stiffness ``EA / L_i`` (N/m) that pulls only when stretched past ``L_i``
@@ -36,8 +36,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from cablefk.control import MujocoPlant
-from cablefk.robot import Robot
+from cablefk.control.plant import MujocoPlant
+from cablefk.model.robot import Robot
 
 FloatArray = NDArray[np.float64]
 
@@ -142,7 +142,7 @@ def true_robot(robot: Robot, imperfections: Imperfections) -> Robot:
 def _chain_xml(robot: Robot, imp: Imperfections, lengths: FloatArray, solref: str,
                solimp: str) -> tuple:
     """Chain bodies and connect constraints (MJCF elements) for every cable."""
-    from cablefk.sim import mjcf_numbers
+    from cablefk.physics.sim import mjcf_numbers
 
     k, rad = imp.cable_segments, imp.cable_radius
     chains, connects = [], []
@@ -174,15 +174,15 @@ def _chain_xml(robot: Robot, imp: Imperfections, lengths: FloatArray, solref: st
 
 def emulated_xml(robot: Robot, imp: Imperfections, sim_params: Any,
                  lengths: ArrayLike) -> str:
-    """MJCF of the emulated plant: :func:`cablefk.sim.model_xml` with the cable changes.
+    """MJCF of the emulated plant: :func:`cablefk.physics.sim.model_xml` with the cable changes.
 
     Args:
         robot: the *physical* robot (anchors with errors, see :func:`true_robot`).
         imp: the imperfections.
-        sim_params: :class:`cablefk.sim.SimParams` (time step, damping, tendon softness).
+        sim_params: :class:`cablefk.physics.sim.SimParams` (time step, damping, tendon softness).
         lengths: ``(n,)`` initial cable lengths, m (the chains are built to them).
     """
-    from cablefk import sim
+    from cablefk.physics import sim
 
     lengths = robot.check_lengths(lengths)
     root = ET.fromstring(sim.model_xml(robot, sim_params, lengths=lengths))
@@ -216,17 +216,17 @@ class EmulatedPlant(MujocoPlant):
     Args:
         robot: the nominal robot (what the controller and the FK model know).
         imperfections: the magnitudes (all zero: the nominal plant exactly).
-        sim_params: :class:`cablefk.sim.SimParams` of the model.
+        sim_params: :class:`cablefk.physics.sim.SimParams` of the model.
         lengths: ``(n,)`` lengths the chains are built to (only used with cable mass), m.
         limits: ``speed_limit``, ``tension_limit``, ``overstretch_limit``, ``fight_time``
-            of :class:`cablefk.control.MujocoPlant`.
+            of :class:`cablefk.control.plant.MujocoPlant`.
     """
 
     def __init__(self, robot: Robot, imperfections: Imperfections, sim_params: Any = None,
                  lengths: ArrayLike | None = None, **limits: float) -> None:
         import mujoco
 
-        from cablefk import sim
+        from cablefk.physics import sim
 
         self.nominal_robot = robot
         self.imperfections = imp = imperfections

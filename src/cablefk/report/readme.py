@@ -2,7 +2,7 @@
 
 A block is delimited by ``<!-- begin:NAME -->`` and ``<!-- end:NAME -->``; its content is the
 text of a file the pipeline wrote (for instance the headline table ``reports/headline.md``).
-``make reproduce`` runs ``python -m cablefk.readme README.md NAME=path ...`` after the
+``make reproduce`` runs ``python -m cablefk.report.readme README.md NAME=path ...`` after the
 pipeline; a test checks that the committed README matches the committed reports.
 """
 
@@ -34,7 +34,7 @@ def splice(text: str, name: str, content: str) -> str:
 
 
 def main(argv: list[str] | None = None) -> None:
-    parser = argparse.ArgumentParser(prog="python -m cablefk.readme")
+    parser = argparse.ArgumentParser(prog="python -m cablefk.report.readme")
     parser.add_argument("readme")
     parser.add_argument("blocks", nargs="+", help="NAME=path of the file whose text fills it")
     args = parser.parse_args(argv)

@@ -41,8 +41,8 @@ import scipy.sparse as sp
 from numpy.typing import ArrayLike, NDArray
 from scipy.optimize import minimize, nnls
 
-from cablefk.balls import outer_radii
-from cablefk.robot import Robot, angles_from_rotation, rotation
+from cablefk.model.robot import Robot, angles_from_rotation, rotation
+from cablefk.physics.balls import outer_radii
 
 FloatArray = NDArray[np.float64]
 
@@ -186,7 +186,7 @@ def _check_rotations(rot: ArrayLike, count: int | None, name: str = "R") -> Floa
     err = np.abs(np.einsum("kji,kjl->kil", r, r) - np.eye(3)).max()
     if err > 1e-6 or np.any(np.linalg.det(r) < 0):
         raise ValueError(f"{name}: not a rotation matrix (R^T R - I off by {err:.2g}); build it "
-                         "with cablefk.robot.rotation(angles)")
+                         "with cablefk.model.robot.rotation(angles)")
     return r
 
 
@@ -280,7 +280,8 @@ class _SOCPBase:
 
     def __init__(self, robot: Robot, params: StaticsParams | None = None) -> None:
         if not isinstance(robot, Robot):
-            raise ValueError(f"robot: expected a cablefk.robot.Robot, got {type(robot).__name__}")
+            raise ValueError("robot: expected a cablefk.model.robot.Robot, "
+                             f"got {type(robot).__name__}")
         self.robot = robot
         self.params = params or StaticsParams()
 

@@ -30,7 +30,7 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from cablefk.robot import Robot
+from cablefk.model.robot import Robot
 
 FloatArray = NDArray[np.float64]
 
@@ -81,7 +81,7 @@ class Trilateration:
 
     def packed(self) -> FloatArray:
         """The constants of :meth:`one` as one vector ``(4 n + 10,)`` for the C kernel
-        (:mod:`cablefk.kernel`): ``A4`` (4, n) row-major, ``c0`` (3), ``dbar`` (3), ``r0``,
+        (:mod:`cablefk.learn.kernel`): ``A4`` (4, n) row-major, ``c0`` (3), ``dbar`` (3), ``r0``,
         ``g`` (3)."""
         return np.concatenate([self._A4.ravel(), self.c0, self.dbar, [self.r0], self.g])
 

@@ -2,7 +2,7 @@
 
 At zero angles attachment ``i`` sits at ``c + b_i``, so a centre of mass ``c`` that keeps
 every cable no longer than its length lies in the ball of radius ``L_i`` about ``a_i - b_i``;
-the lowest such ``c`` is where :mod:`cablefk.sim` starts settling. Any pose at all needs the
+the lowest such ``c`` is where :mod:`cablefk.physics.sim` starts settling. Any pose at all needs the
 outer balls of eq. 6 (radius ``L_i + |b_i|`` about ``a_i``, :func:`outer_radii`) to meet.
 
 Vectorised over samples, no solver: the candidates (ball bottoms, circle bottoms, three-sphere
@@ -16,7 +16,7 @@ import itertools
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from cablefk.robot import Robot
+from cablefk.model.robot import Robot
 
 FloatArray = NDArray[np.float64]
 

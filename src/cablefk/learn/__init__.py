@@ -1,0 +1,2 @@
+"""Learning the FK: input features, LoLiMoT, the compiled query kernel, the multi-output FK model,
+the baselines."""
