@@ -1,10 +1,16 @@
 # cablefk: the paper's setup. SI units throughout (m, kg, s, rad unless a key says _deg).
 # Every decision where the paper is ambiguous is explained in reports/assumptions.md.
 
-figures:                # poses used only for the drawings of Figs. 1 and 8
+figures:                # settings used only by the drawings (no table depends on them)
   example_position: [0.03, -0.04, 0.10]   # m, Fig. 1
   example_angles_deg: [10, -8, 15]        # alpha, beta, gamma in deg, Fig. 1
   home_position: [0.0, 0.0, 0.10]         # m, Fig. 8 (zero angles)
+  settling:             # Figs. 2 and 6: releases of the physical model (speedup 1) at fixed cable lengths
+    position: [0.02, -0.03, 0.08]  # m, zero-angle pose whose IK lengths are held
+    releases: 5         # count, release poses (random, inside every cable length)
+    release_offset: 0.04  # m, release COMs uniform in a cube of this half-width around the rest point
+    release_angle_deg: 30 # deg, release angles uniform in +-this
+    duration: 8.0       # s, simulated (physical) time per release
 
 seed: 20261213          # root of every random draw (numpy Generator, spawned per use)
 angle_limit_deg: 45     # reachable workspace: |alpha|, |beta|, |gamma| <= 45 deg (Sec. 3, eq. 5)
@@ -57,14 +63,6 @@ sim:                    # MuJoCo model and settling (cablefk.physics.sim; its do
   refine_max_shift: 1.0e-3    # m, largest accepted COM move by the refinement
   refine_max_shift_deg: 1.0   # deg, largest accepted rotation by the refinement (strict minima only)
   max_start_overstretch: 0.005  # m, along a sweep, restart from rest if the previous pose overstretches a cable more
-  settling_figure:      # Fig. 6: releases of the physical model (speedup 1) at fixed cable lengths
-    position: [0.02, -0.03, 0.08]  # m, zero-angle pose whose IK lengths are held
-    releases: 5         # count, release poses (random, inside every cable length)
-    release_offset: 0.04  # m, release COMs uniform in a cube of this half-width around the rest point
-    release_angle_deg: 30 # deg, release angles uniform in +-this
-    duration: 8.0       # s, simulated (physical) time per release
-  benchmark:            # reports/performance_settle.csv
-    samples: 200        # count, consecutive sweep samples from the middle of the middle layer
 
 dataset:                # the settled dataset (cablefk.data.shards), results/dataset.parquet
   shards: 8             # count, Snakemake jobs the sweeps are split into (whole layers each)
@@ -113,7 +111,6 @@ baselines:              # models the paper dismissed, on the same split (reports
   rbf_gamma: [1.0, 3.0, 10.0, 30.0]  # RBF kernel widths tried, 1/(unit variance of standardised inputs)
   rbf_alpha: [1.0e-8, 1.0e-6, 1.0e-4]  # kernel ridge penalties tried, dimensionless
   eq5_samples: 40       # test samples solved by eq. 5 multi-start (the exact reference), count
-  timing_repeats: 2000  # single-sample queries timed per model, count
 
 offmanifold:            # FK model on lengths off the zero-angle IK manifold (what a controller commands)
   test_samples: 2000    # perturbed test samples settled with MuJoCo, count
@@ -141,9 +138,12 @@ workspace:              # Figs. 4-5: shells of eq. 6 for one dataset sample
   grid_points: 56               # grid points per axis of the 3-D intersection, count
   slice_points: 400             # grid points per axis of the vertical slice, count
 
-benchmarks:             # timing of the FK methods (rule performance_fk_methods)
-  fk_methods_samples: 200       # kept dataset samples timed by every method, count
-  batch_repeats: 20             # repeats of the batched calls (their time is tiny), count
+benchmarks:             # sizes of every timing benchmark (the performance_* rules); no accuracy table reads them
+  settle_samples: 200           # consecutive sweep samples from the middle of the middle layer (performance_settle), count
+  fk_methods_samples: 200       # kept dataset samples timed by every method (performance_fk_methods), count
+  batch_repeats: 20             # repeats of the batched calls, their time is tiny (performance_fk_methods), count
+  timing_repeats: 2000          # single-sample queries timed per model (performance_lolimot, baselines), count
+  control_ticks: 20000          # control ticks timed without the plant (performance_control), count
 
 control:                # PD helix tracking, the loop of Fig. 12 (cablefk.control), docs/PAPER.md sec. 4
   helix:                # desired path, eq. H: x = c t sin t + x0, y = c t cos t + y0, z = c t + z0
@@ -168,7 +168,6 @@ control:                # PD helix tracking, the loop of Fig. 12 (cablefk.contro
   overstretch_limit: 0.001  # cable stretched past its commanded length by more than this: no pose fits the lengths, m
   fight_time: 0.1       # stretch or tension must stay above its limit this long to stop the run, s (a cable snapping taut overshoots briefly)
   training_box_margin: 0.0  # commanded lengths may leave the FK training range by this much, m
-  benchmark_ticks: 20000  # control ticks timed without the plant for reports/performance_control.csv, count
 
 ee_size:                # Fig. 3 and reports/ee_size.csv: open-loop helix error against EE diameter
   reference_diameter: 0.04  # diameter of the EE in the robot section (the paper's small EE), m

@@ -18,7 +18,6 @@ baselines:              # tiny baselines for the smoke run
   rbf_gamma: [3.0]      # 1/(unit variance)
   rbf_alpha: [1.0e-6]   # dimensionless
   eq5_samples: 2        # count
-  timing_repeats: 50    # count
 offmanifold:            # tiny off-manifold test for the smoke run
   test_samples: 10      # count
   length_noise_m: 0.002 # m
@@ -36,6 +35,9 @@ workspace:              # coarse grids for the smoke run
 benchmarks:             # tiny timing table for the smoke run
   fk_methods_samples: 5 # count
   batch_repeats: 2      # count
+  settle_samples: 20    # count
+  timing_repeats: 50    # count
+  control_ticks: 300    # count
 sweeps:                 # 5 x 17 x 3 = 255 commanded samples in the interior (all kept)
   x: [-0.04, 0.04]      # m
   y: [-0.08, 0.08]      # m
@@ -45,15 +47,13 @@ dataset:                # two shard jobs, small split
   shards: 2             # count
   n_train: 150          # count
   n_test: 60            # count
-sim:                    # short figure and benchmark for the smoke run
-  settling_figure:
+figures:                # a short settling figure for the smoke run
+  settling:
     position: [0.02, -0.03, 0.08]  # m
     releases: 3         # count
     release_offset: 0.03  # m
     release_angle_deg: 20 # deg
     duration: 3.0       # s
-  benchmark:
-    samples: 20         # count
 control:                # a short helix inside the smoke sweeps (a few seconds simulated)
   helix:
     t_end: 0.8          # rad: radius 0.04 m, inside the smoke sweeps' x, y range
@@ -61,7 +61,6 @@ control:                # a short helix inside the smoke sweeps (a few seconds s
     duration: 2.0       # s
   hold: 0.5             # s
   settle_time: 0.3      # s
-  benchmark_ticks: 300  # count
 ee_size:                # five diameters, short runs
   diameters: [0.0, 0.02, 0.04, 0.07, 0.10]  # m
 emulated:               # coarse chains, a 2 x 2 grid

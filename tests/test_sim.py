@@ -101,8 +101,6 @@ def test_sim_params_reject_bad_values():
         sim.SimParams.from_config({"time_step": 0.002})
     with pytest.raises(ValueError, match="sim.integrator"):
         sim.SimParams(integrator="verlet")
-    # The nested figure and benchmark settings are not parameters of the settler.
-    assert sim.SimParams.from_config({"benchmark": {"samples": 3}}) == sim.SimParams()
 
 
 # ------------------------------------------------------------------------ analytic oracles

@@ -28,6 +28,22 @@ BENCHMARKS = []
 EXTRA_BENCHMARKS = []
 
 
+def log_path(name):
+    """Path of the log of a rule (or of one job of a rule with wildcards)."""
+    return f"results/logs/{name}.log"
+
+
+def timing_threads():
+    """Threads of a timing rule: every core of the run (at most this machine's), so that no
+    other job runs beside it and its numbers are uncontended at any --cores. Without a core
+    count (a dry run, a cluster executor) one thread."""
+    try:
+        cores = workflow.cores
+    except Exception:  # WorkflowError: no --cores given
+        return 1
+    return max(1, min(int(cores), os.cpu_count() or 1))
+
+
 def bench(name):
     """Path of the Snakemake benchmark file of a rule (collected into provenance)."""
     path = f"results/benchmarks/{name}.tsv"

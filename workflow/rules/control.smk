@@ -2,9 +2,6 @@
 # size study (Fig. 3) and the emulated experiment (Figs. 15-16) (cablefk.control, .helix,
 # .emulated). Every run steps the MuJoCo model of cablefk.physics.sim in time.
 
-# The sim keys the plant reads (the figure and benchmark sub-sections belong to other rules).
-CONTROL_SIM = {k: v for k, v in config.get("sim", {}).items()
-               if k not in ("settling_figure", "benchmark")}
 TRACKING_CASES = ["closed_loop_fk", "closed_loop_fk_paper", "closed_loop_perfect", "open_loop"]
 EMULATED_CASES = ["nominal", "cable_axial_stiffness", "cable_density", "anchor_error",
                   "encoder_resolution", "actuator_lag", "all"]
@@ -20,14 +17,12 @@ rule simulate_tracking:
     params:
         cases=TRACKING_CASES,
         robot=config["robot"],
-        sim=CONTROL_SIM,
+        sim=config["sim"],
         control=config["control"],
         angle_limit_deg=config["angle_limit_deg"],
     log:
-        "results/logs/simulate_tracking.log",
-    threads: 1
+        log_path("simulate_tracking"),
     resources:
-        mem_mb=1000,
         runtime=20,
     benchmark:
         bench("simulate_tracking")
@@ -48,11 +43,7 @@ rule tracking:
         angle_limit_deg=config["angle_limit_deg"],
         control=config["control"],
     log:
-        "results/logs/tracking.log",
-    threads: 1
-    resources:
-        mem_mb=500,
-        runtime=5,
+        log_path("tracking"),
     benchmark:
         bench("tracking")
     script:
@@ -66,11 +57,7 @@ rule fig12_control_diagram:
     params:
         control=config["control"],
     log:
-        "results/logs/fig12_control_diagram.log",
-    threads: 1
-    resources:
-        mem_mb=500,
-        runtime=5,
+        log_path("fig12_control_diagram"),
     benchmark:
         bench("fig12_control_diagram")
     script:
@@ -87,11 +74,7 @@ rule fig13_tracking_errors:
         report("figures/fig13_tracking_errors.png", caption="../report/fig13.rst",
                category="Control"),
     log:
-        "results/logs/fig13_tracking_errors.log",
-    threads: 1
-    resources:
-        mem_mb=500,
-        runtime=5,
+        log_path("fig13_tracking_errors"),
     benchmark:
         bench("fig13_tracking_errors")
     script:
@@ -108,11 +91,7 @@ rule fig14_path_3d:
     params:
         robot=config["robot"],
     log:
-        "results/logs/fig14_path_3d.log",
-    threads: 1
-    resources:
-        mem_mb=500,
-        runtime=5,
+        log_path("fig14_path_3d"),
     benchmark:
         bench("fig14_path_3d")
     script:
@@ -124,14 +103,12 @@ rule ee_size_paths:
         "results/ee_size_paths.parquet",
     params:
         robot=config["robot"],
-        sim=CONTROL_SIM,
+        sim=config["sim"],
         control=config["control"],
         ee_size=config["ee_size"],
     log:
-        "results/logs/ee_size_paths.log",
-    threads: 1
+        log_path("ee_size_paths"),
     resources:
-        mem_mb=1000,
         runtime=15,
     benchmark:
         bench("ee_size_paths")
@@ -148,11 +125,7 @@ rule ee_size:
     params:
         ee_size=config["ee_size"],
     log:
-        "results/logs/ee_size.log",
-    threads: 1
-    resources:
-        mem_mb=500,
-        runtime=5,
+        log_path("ee_size"),
     benchmark:
         bench("ee_size")
     script:
@@ -167,11 +140,7 @@ rule fig03_ee_size:
     params:
         ee_size=config["ee_size"],
     log:
-        "results/logs/fig03_ee_size.log",
-    threads: 1
-    resources:
-        mem_mb=500,
-        runtime=5,
+        log_path("fig03_ee_size"),
     benchmark:
         bench("fig03_ee_size")
     script:
@@ -187,14 +156,13 @@ rule emulated_tracking:
     params:
         cases=EMULATED_CASES,
         robot=config["robot"],
-        sim=CONTROL_SIM,
+        sim=config["sim"],
         control=config["control"],
         emulated=config["emulated"],
         seed=config["seed"],
         angle_limit_deg=config["angle_limit_deg"],
     log:
-        "results/logs/emulated_tracking.log",
-    threads: 1
+        log_path("emulated_tracking"),
     resources:
         mem_mb=1500,
         runtime=30,
@@ -216,11 +184,7 @@ rule emulated_experiment:
         emulated=config["emulated"],
         seed=config["seed"],
     log:
-        "results/logs/emulated_experiment.log",
-    threads: 1
-    resources:
-        mem_mb=500,
-        runtime=5,
+        log_path("emulated_experiment"),
     benchmark:
         bench("emulated_experiment")
     script:
@@ -234,15 +198,13 @@ rule emulated_points:
         "results/emulated/points.parquet",
     params:
         robot=config["robot"],
-        sim=CONTROL_SIM,
+        sim=config["sim"],
         control=config["control"],
         emulated=config["emulated"],
         seed=config["seed"],
     log:
-        "results/logs/emulated_points.log",
-    threads: 1
+        log_path("emulated_points"),
     resources:
-        mem_mb=1000,
         runtime=15,
     benchmark:
         bench("emulated_points")
@@ -257,11 +219,7 @@ rule fig15_sim_vs_emulated:
         report("figures/fig15_sim_vs_emulated.png", caption="../report/fig15.rst",
                category="Emulated experiment"),
     log:
-        "results/logs/fig15_sim_vs_emulated.log",
-    threads: 1
-    resources:
-        mem_mb=500,
-        runtime=5,
+        log_path("fig15_sim_vs_emulated"),
     benchmark:
         bench("fig15_sim_vs_emulated")
     script:
@@ -276,11 +234,7 @@ rule fig16_emulated_tracking_errors:
         report("figures/fig16_emulated_tracking_errors.png", caption="../report/fig16.rst",
                category="Emulated experiment"),
     log:
-        "results/logs/fig16_emulated_tracking_errors.log",
-    threads: 1
-    resources:
-        mem_mb=500,
-        runtime=5,
+        log_path("fig16_emulated_tracking_errors"),
     benchmark:
         bench("fig16_emulated_tracking_errors")
     script:
@@ -297,13 +251,14 @@ rule performance_control:
         md="reports/performance_control.md",
     params:
         robot=config["robot"],
-        sim=CONTROL_SIM,
+        sim=config["sim"],
         control=config["control"],
+        ticks=config["benchmarks"]["control_ticks"],
     log:
-        "results/logs/performance_control.log",
-    threads: 1
+        log_path("performance_control"),
+    # Every core of the run (timing_threads): no other job runs beside it.
+    threads: timing_threads()
     resources:
-        mem_mb=1000,
         runtime=10,
     benchmark:
         bench("performance_control")

@@ -2,10 +2,6 @@
 # the MJCF model, IK layer sweeps settled in MuJoCo in shards, the merged and split dataset,
 # its summary, Figs. 2 and 6, and the settling benchmark.
 
-# The sim keys the settler reads; the figure and benchmark sub-sections are left out so that
-# changing them does not rerun the dataset.
-SIM_SETTLE = {k: v for k, v in config.get("sim", {}).items()
-              if k not in ("settling_figure", "benchmark")}
 DATASET_SHARDS = [f"results/dataset/shard_{k:03d}.parquet"
                   for k in range(config["dataset"]["shards"])]
 EXTRA_BENCHMARKS += [f"results/benchmarks/dataset_shard_{k:03d}.tsv"
@@ -21,15 +17,11 @@ rule model_xml:
         "results/model.xml",
     params:
         robot=config["robot"],
-        sim=SIM_SETTLE,
-    threads: 1
-    resources:
-        mem_mb=500,
-        runtime=5,
+        sim=config["sim"],
     benchmark:
         bench("model_xml")
     log:
-        "results/logs/model_xml.log",
+        log_path("model_xml"),
     script:
         "../scripts/model_xml.py"
 
@@ -40,16 +32,15 @@ rule dataset_shard:
     params:
         robot=config["robot"],
         sweeps=config["sweeps"],
-        sim=SIM_SETTLE,
+        sim=config["sim"],
         shards=config["dataset"]["shards"],
-    threads: 1
     resources:
         mem_mb=1500,
         runtime=30,
     benchmark:
         bench("dataset_shard_{shard}")
     log:
-        "results/logs/dataset_shard_{shard}.log",
+        log_path("dataset_shard_{shard}"),
     script:
         "../scripts/dataset_shard.py"
 
@@ -63,14 +54,12 @@ rule dataset_merge:
         dataset=config["dataset"],
         seed=config["seed"],
         angle_limit_deg=config["angle_limit_deg"],
-    threads: 1
     resources:
         mem_mb=3000,
-        runtime=5,
     benchmark:
         bench("dataset_merge")
     log:
-        "results/logs/dataset_merge.log",
+        log_path("dataset_merge"),
     script:
         "../scripts/dataset_merge.py"
 
@@ -85,14 +74,12 @@ rule dataset_summary:
         robot=config["robot"],
         dataset=config["dataset"],
         angle_limit_deg=config["angle_limit_deg"],
-    threads: 1
     resources:
         mem_mb=2000,
-        runtime=5,
     benchmark:
         bench("dataset_summary")
     log:
-        "results/logs/dataset_summary.log",
+        log_path("dataset_summary"),
     script:
         "../scripts/dataset_summary.py"
 
@@ -104,16 +91,12 @@ rule fig02_simulation_model:
         report("figures/fig02_simulation_model.png", caption="../report/fig02_simulation_model.rst", category="Simulation"),
     params:
         robot=config["robot"],
-        sim=SIM_SETTLE,
-        figure=config["sim"]["settling_figure"],
-    threads: 1
-    resources:
-        mem_mb=1000,
-        runtime=5,
+        sim=config["sim"],
+        figure=config["figures"]["settling"],
     benchmark:
         bench("fig02_simulation_model")
     log:
-        "results/logs/fig02_simulation_model.log",
+        log_path("fig02_simulation_model"),
     script:
         "../scripts/fig02_simulation_model.py"
 
@@ -123,23 +106,21 @@ rule fig06_settling:
         report("figures/fig06_settling.png", caption="../report/fig06_settling.rst", category="Simulation"),
     params:
         robot=config["robot"],
-        sim=SIM_SETTLE,
-        figure=config["sim"]["settling_figure"],
+        sim=config["sim"],
+        figure=config["figures"]["settling"],
         seed=config["seed"],
-    threads: 1
     resources:
-        mem_mb=1000,
         runtime=10,
     benchmark:
         bench("fig06_settling")
     log:
-        "results/logs/fig06_settling.log",
+        log_path("fig06_settling"),
     script:
         "../scripts/fig06_settling.py"
 
 
-# Timed alone on the 2-core machine (Snakemake caps threads at --cores) so that other jobs of
-# the run do not disturb the ratios; the timing itself uses one core.
+# Timing rule: every core of the run (timing_threads), so no other job disturbs the ratios;
+# the timing itself uses one core.
 rule performance_settle:
     output:
         csv=report("reports/performance_settle.csv", caption="../report/performance_settle.rst", category="Performance"),
@@ -147,17 +128,17 @@ rule performance_settle:
     params:
         robot=config["robot"],
         sweeps=config["sweeps"],
-        sim=SIM_SETTLE,
-        benchmark=config["sim"]["benchmark"],
+        sim=config["sim"],
+        samples=config["benchmarks"]["settle_samples"],
         statics=config.get("statics", {}),
-    threads: 2
+    threads: timing_threads()
     resources:
         mem_mb=1500,
         runtime=15,
     benchmark:
         bench("performance_settle")
     log:
-        "results/logs/performance_settle.log",
+        log_path("performance_settle"),
     script:
         "../scripts/performance_settle.py"
 

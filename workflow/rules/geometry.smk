@@ -7,14 +7,10 @@ rule fig01_kinematic_model:
     params:
         robot=config["robot"],
         figure=config["figures"],
-    threads: 1
-    resources:
-        mem_mb=500,
-        runtime=5,
     benchmark:
         bench("fig01_kinematic_model")
     log:
-        "results/logs/fig01_kinematic_model.log",
+        log_path("fig01_kinematic_model"),
     script:
         "../scripts/fig01_kinematic_model.py"
 
@@ -25,14 +21,10 @@ rule fig08_robot_structure:
     params:
         robot=config["robot"],
         figure=config["figures"],
-    threads: 1
-    resources:
-        mem_mb=500,
-        runtime=5,
     benchmark:
         bench("fig08_robot_structure")
     log:
-        "results/logs/fig08_robot_structure.log",
+        log_path("fig08_robot_structure"),
     script:
         "../scripts/fig08_robot_structure.py"
 
@@ -45,14 +37,10 @@ rule table01_geometry:
         md="reports/table01_geometry.md",
     params:
         robot=config["robot"],
-    threads: 1
-    resources:
-        mem_mb=500,
-        runtime=5,
     benchmark:
         bench("table01_geometry")
     log:
-        "results/logs/table01_geometry.log",
+        log_path("table01_geometry"),
     script:
         "../scripts/table01_geometry.py"
 

@@ -8,14 +8,10 @@ rule assumptions:
         report("reports/assumptions.md", caption="../report/assumptions.rst", category="Report"),
     params:
         config=config,
-    threads: 1
-    resources:
-        mem_mb=300,
-        runtime=2,
     benchmark:
         bench("assumptions")
     log:
-        "results/logs/assumptions.log",
+        log_path("assumptions"),
     script:
         "../scripts/assumptions.py"
 
@@ -57,12 +53,8 @@ rule comparison:
         headline="reports/headline.md",
     params:
         config=config,
-    threads: 1
-    resources:
-        mem_mb=300,
-        runtime=2,
     log:
-        "results/logs/comparison.log",
+        log_path("comparison"),
     benchmark:
         bench("comparison")
     script:
@@ -88,12 +80,8 @@ rule performance:
     output:
         csv=report("reports/performance.csv", caption="../report/performance.rst", category="Report"),
         md="reports/performance.md",
-    threads: 1
-    resources:
-        mem_mb=300,
-        runtime=2,
     log:
-        "results/logs/performance.log",
+        log_path("performance"),
     benchmark:
         bench("performance")
     script:
@@ -114,14 +102,10 @@ rule provenance:
     params:
         config=config,
         repo=REPO,
-    threads: 1
-    resources:
-        mem_mb=300,
-        runtime=2,
     benchmark:
         bench("provenance")
     log:
-        "results/logs/provenance.log",
+        log_path("provenance"),
     script:
         "../scripts/provenance.py"
 

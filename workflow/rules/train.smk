@@ -32,14 +32,13 @@ rule train_fk:
         train_augment=config["offmanifold"]["train_augment"],
         seed=config["seed"],
         angle_limit_deg=config["angle_limit_deg"],
-    threads: 1
     resources:
         mem_mb=3000,
         runtime=20,
     benchmark:
         bench("train_fk")
     log:
-        "results/logs/train_fk.log",
+        log_path("train_fk"),
     script:
         "../scripts/train_fk.py"
 
@@ -55,14 +54,12 @@ rule nn_errors:
     params:
         angle_limit_deg=config["angle_limit_deg"],
         validation_fraction=config["lolimot"]["validation_fraction"],
-    threads: 1
     resources:
         mem_mb=2000,
-        runtime=5,
     benchmark:
         bench("nn_errors")
     log:
-        "results/logs/nn_errors.log",
+        log_path("nn_errors"),
     script:
         "../scripts/nn_errors.py"
 
@@ -75,14 +72,10 @@ rule fig07_lolimot_structure:
         report("figures/fig07_lolimot_structure.png", caption="../report/fig07_lolimot_structure.rst", category="LoLiMoT"),
     params:
         angle_limit_deg=config["angle_limit_deg"],
-    threads: 1
-    resources:
-        mem_mb=1000,
-        runtime=5,
     benchmark:
         bench("fig07_lolimot_structure")
     log:
-        "results/logs/fig07_lolimot_structure.log",
+        log_path("fig07_lolimot_structure"),
     script:
         "../scripts/fig07_lolimot_structure.py"
 
@@ -96,14 +89,10 @@ rule fig09_train_errors:
         report("figures/fig09_train_errors.png", caption="../report/fig09_train_errors.rst", category="LoLiMoT"),
     params:
         angle_limit_deg=config["angle_limit_deg"],
-    threads: 1
-    resources:
-        mem_mb=1000,
-        runtime=5,
     benchmark:
         bench("fig09_train_errors")
     log:
-        "results/logs/fig09_train_errors.log",
+        log_path("fig09_train_errors"),
     script:
         "../scripts/fig09_train_errors.py"
 
@@ -117,14 +106,10 @@ rule fig10_test_errors:
         report("figures/fig10_test_errors.png", caption="../report/fig10_test_errors.rst", category="LoLiMoT"),
     params:
         angle_limit_deg=config["angle_limit_deg"],
-    threads: 1
-    resources:
-        mem_mb=1000,
-        runtime=5,
     benchmark:
         bench("fig10_test_errors")
     log:
-        "results/logs/fig10_test_errors.log",
+        log_path("fig10_test_errors"),
     script:
         "../scripts/fig10_test_errors.py"
 
@@ -140,14 +125,12 @@ rule fig11_rmse_vs_neurons:
     params:
         lolimot=config["lolimot"],
         angle_limit_deg=config["angle_limit_deg"],
-    threads: 1
     resources:
         mem_mb=1500,
-        runtime=5,
     benchmark:
         bench("fig11_rmse_vs_neurons")
     log:
-        "results/logs/fig11_rmse_vs_neurons.log",
+        log_path("fig11_rmse_vs_neurons"),
     script:
         "../scripts/fig11_rmse_vs_neurons.py"
 
@@ -163,18 +146,18 @@ rule baselines:
     params:
         robot=config["robot"],
         baselines=config["baselines"],
+        timing_repeats=config["benchmarks"]["timing_repeats"],
         statics=config["statics"],
         lolimot=config["lolimot"],
         seed=config["seed"],
         angle_limit_deg=config["angle_limit_deg"],
-    threads: 1
     resources:
         mem_mb=4000,
         runtime=30,
     benchmark:
         bench("baselines")
     log:
-        "results/logs/baselines.log",
+        log_path("baselines"),
     script:
         "../scripts/baselines.py"
 
@@ -188,19 +171,17 @@ rule offmanifold_samples:
         "results/offmanifold_{part}.parquet",
     params:
         robot=config["robot"],
-        sim={k: v for k, v in config.get("sim", {}).items()
-             if k not in ("settling_figure", "benchmark")},
+        sim=config["sim"],
         n_samples=lambda wc: config["offmanifold"][f"{wc.part}_samples"],
         length_noise_m=config["offmanifold"]["length_noise_m"],
         seed=config["seed"],
-    threads: 1
     resources:
         mem_mb=2000,
         runtime=30,
     benchmark:
         bench("offmanifold_samples_{part}")
     log:
-        "results/logs/offmanifold_samples_{part}.log",
+        log_path("offmanifold_samples_{part}"),
     script:
         "../scripts/offmanifold_samples.py"
 
@@ -216,14 +197,12 @@ rule offmanifold:
     params:
         offmanifold=config["offmanifold"],
         angle_limit_deg=config["angle_limit_deg"],
-    threads: 1
     resources:
         mem_mb=1500,
-        runtime=5,
     benchmark:
         bench("offmanifold")
     log:
-        "results/logs/offmanifold.log",
+        log_path("offmanifold"),
     script:
         "../scripts/offmanifold.py"
 
@@ -240,17 +219,17 @@ rule performance_lolimot:
     params:
         robot=config["robot"],
         statics=config["statics"],
-        baselines=config["baselines"],
-    # Two threads: the batch is split across them; the rule also runs alone, so the timings
-    # do not compete with other jobs.
-    threads: 2
+        timing_repeats=config["benchmarks"]["timing_repeats"],
+    # Every core of the run (timing_threads): no other job runs beside it. The batch is timed
+    # on one thread and on min(2, threads), the goal's two threads.
+    threads: timing_threads()
     resources:
         mem_mb=1500,
         runtime=10,
     benchmark:
         bench("performance_lolimot")
     log:
-        "results/logs/performance_lolimot.log",
+        log_path("performance_lolimot"),
     script:
         "../scripts/performance_lolimot.py"
 

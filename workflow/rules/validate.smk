@@ -15,12 +15,11 @@ rule validation_equilibrium:
         statics={k: config["statics"][k] for k in ("taut_tol_m", "socp_batch_size", "clarabel")},
         validation=config["validation"],
         angle_limit_deg=config["angle_limit_deg"],
-    threads: 1
     resources:
         mem_mb=2000,
         runtime=30,
     log:
-        "results/logs/validation_equilibrium.log",
+        log_path("validation_equilibrium"),
     benchmark:
         bench("validation_equilibrium")
     script:
@@ -38,7 +37,7 @@ rule uniqueness:
         robot=config["robot"],
         statics=config["statics"],
         uniqueness=config["uniqueness"],
-        sim=SIM_SETTLE,  # from data.smk: the settler keys only
+        sim=config["sim"],
         seed=config["seed"],
         angle_limit_deg=config["angle_limit_deg"],
     threads: 2
@@ -46,7 +45,7 @@ rule uniqueness:
         mem_mb=2000,
         runtime=60,
     log:
-        "results/logs/uniqueness.log",
+        log_path("uniqueness"),
     benchmark:
         bench("uniqueness")
     script:
@@ -62,12 +61,8 @@ rule fig04_cable_shell:
         robot=config["robot"],
         workspace=config["workspace"],
         angle_limit_deg=config["angle_limit_deg"],
-    threads: 1
-    resources:
-        mem_mb=1000,
-        runtime=5,
     log:
-        "results/logs/fig04_cable_shell.log",
+        log_path("fig04_cable_shell"),
     benchmark:
         bench("fig04_cable_shell")
     script:
@@ -84,12 +79,8 @@ rule fig05_workspace_intersection:
         statics=config["statics"],
         workspace=config["workspace"],
         angle_limit_deg=config["angle_limit_deg"],
-    threads: 1
-    resources:
-        mem_mb=1000,
-        runtime=5,
     log:
-        "results/logs/fig05_workspace_intersection.log",
+        log_path("fig05_workspace_intersection"),
     benchmark:
         bench("fig05_workspace_intersection")
     script:
@@ -106,18 +97,19 @@ rule performance_fk_methods:
     params:
         robot=config["robot"],
         statics=config["statics"],
-        sim=SIM_SETTLE,  # from data.smk: the settler keys only
+        sim=config["sim"],
         benchmarks=config["benchmarks"],
         control_rate=config["control"]["rate"],
         seed=config["seed"],
         angle_limit_deg=config["angle_limit_deg"],
-    # One thread: the timings must not compete with each other.
-    threads: 1
+    # Every core of the run (timing_threads): no other job runs beside it; the timing itself
+    # uses one thread.
+    threads: timing_threads()
     resources:
         mem_mb=2000,
         runtime=20,
     log:
-        "results/logs/performance_fk_methods.log",
+        log_path("performance_fk_methods"),
     benchmark:
         bench("performance_fk_methods")
     script:

@@ -48,7 +48,7 @@ def main() -> None:
     fit_s["improved"] = sum(v for k, v in fit_s.items() if k.startswith("improved_k"))
     for name in ("paper", "validation", "improved"):
         model = FKModel.load(getattr(sm.input, name))
-        q = bl.time_single_queries(model.predict, timing_rows, cfg["timing_repeats"])
+        q = bl.time_single_queries(model.predict, timing_rows, sm.params.timing_repeats)
         add(f"LoLiMoT {name}", model.predict(Lt), Pt, float(fit_s[name]), q,
             "neurons " + ", ".join(f"{o} {n}" for o, n in model.neurons.items()))
 
@@ -58,7 +58,7 @@ def main() -> None:
                            cfg["mlp_max_iter"], seed)
     train_s = time.perf_counter() - t0
     add("MLP (sklearn, tuned)", mlp.predict(Lt), Pt, train_s,
-        bl.time_single_queries(mlp.predict, timing_rows, cfg["timing_repeats"]),
+        bl.time_single_queries(mlp.predict, timing_rows, sm.params.timing_repeats),
         f"chosen {json.dumps(info['best'])} of {len(info['tried'])} settings, "
         f"{info['epochs']} epochs")
 
@@ -68,7 +68,7 @@ def main() -> None:
                            cfg["rbf_alpha"], rng)
     train_s = time.perf_counter() - t0
     add("RBF kernel ridge (tuned)", rbf.predict(Lt), Pt, train_s,
-        bl.time_single_queries(rbf.predict, timing_rows, max(1, cfg["timing_repeats"] // 10)),
+        bl.time_single_queries(rbf.predict, timing_rows, max(1, sm.params.timing_repeats // 10)),
         f"{info['subset']} centres; chosen {json.dumps(info['best'])}")
 
     # (d) Eq. 5 multi-start on a test subset: the exact reference (no training).

@@ -27,7 +27,7 @@ def release_poses(robot, lengths, rest, cfg, rng, tries=100_000):
             poses.append(pose)
             if len(poses) == cfg["releases"]:
                 return np.array(poses)
-    raise ValueError("sim.settling_figure: too few feasible release poses; lower "
+    raise ValueError("figures.settling: too few feasible release poses; lower "
                      "release_offset or release_angle_deg")
 
 

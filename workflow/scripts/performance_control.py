@@ -32,7 +32,7 @@ def main(sm) -> None:
     model = FKModel.load(sm.input.model)
     log = TrackingResult.from_parquet(sm.input.log).frame
     n = robot.n_cables
-    ticks = int(cfg["benchmark_ticks"])
+    ticks = int(sm.params.ticks)
     idx = np.arange(ticks) % len(log)
     L = log[[f"lm{i + 1}" for i in range(n)]].to_numpy()[idx]
     desired = log[["x_d", "y_d", "z_d"]].to_numpy()[idx]

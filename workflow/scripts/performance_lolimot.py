@@ -27,7 +27,7 @@ def main() -> None:
     eq5 = [lowest_equilibrium(robot, samples[i % len(samples)], seed=i, params=params).seconds
            for i in range(EQ5_QUERIES)]
     eq5_us = float(np.median(eq5) * 1e6)
-    threads = int(sm.threads)
+    threads = min(2, int(sm.threads))  # the goal's two threads (the rule may hold more)
 
     def fit_seconds(seconds: dict, name: str) -> float:
         """Fit wall time of a model; the improved one sums its k_sigma grid."""
@@ -39,7 +39,7 @@ def main() -> None:
     rows = []
     for name in ("paper", "validation", "improved", "controller"):
         model = FKModel.load(getattr(sm.input, name))
-        single = time_single_queries(model.predict, samples, sm.params.baselines["timing_repeats"])
+        single = time_single_queries(model.predict, samples, sm.params.timing_repeats)
         fit_s = fit_seconds(timing["fit_seconds"], name)
         batch = {t: time_batch(lambda X, t=t, m=model: m.predict(X, threads=t), samples)
                  for t in sorted({1, threads})}
@@ -56,7 +56,7 @@ def main() -> None:
     Measured in one run on this machine (2 shared cores; timings are noisy, ratios are the point).
     `backend`: `c` is the compiled query (`cablefk.learn.kernel`,
     `src/cablefk/learn/_fastfk.c`), `numpy` the fallback. `single_query_us`: median of
-    {sm.params.baselines['timing_repeats']} one-sample
+    {sm.params.timing_repeats} one-sample
     `FKModel.predict` calls (all 6 outputs, in-process). `batch_per_s`: samples per second of one
     batched call on >= 200,000 rows split over `batch_threads` threads (this rule's Snakemake
     threads); `batch_1_thread_per_s` the same call on one thread. `train_s`: wall time to fit

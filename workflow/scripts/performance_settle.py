@@ -53,7 +53,7 @@ def main(sm) -> None:
     robot = Robot.from_config(sm.params.robot)
     params = sim.SimParams.from_config(sm.params.sim)
     lengths = samples(robot, sweeps.SweepParams.from_config(sm.params.sweeps),
-                      int(sm.params.benchmark["samples"]))
+                      int(sm.params.samples))
     m = len(lengths)
     settler = sim.Settler(robot, params)  # compiled (and its speedup chosen) before timing
     settler.settle_many(lengths[:3])

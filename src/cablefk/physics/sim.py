@@ -176,12 +176,8 @@ class SimParams:
 
     @classmethod
     def from_config(cls, section: Mapping[str, Any] | None) -> SimParams:
-        """Parameters from the ``sim`` config section; missing keys keep their defaults.
-
-        The nested mappings ``settling_figure`` and ``benchmark`` of that section belong to
-        the figure and benchmark rules and are ignored here.
-        """
-        section = {k: v for k, v in dict(section or {}).items() if k not in _NESTED}
+        """Parameters from the ``sim`` config section; missing keys keep their defaults."""
+        section = dict(section or {})
         names = {f.name for f in dataclasses.fields(cls)}
         unknown = sorted(set(section) - names)
         if unknown:
@@ -196,9 +192,6 @@ class SimParams:
         out["tendon_solimp"] = list(self.tendon_solimp)
         return out
 
-
-#: Sub-sections of the ``sim`` config section read by rules, not by :class:`SimParams`.
-_NESTED = ("settling_figure", "benchmark")
 
 _INTEGRATORS = {"euler": "Euler", "rk4": "RK4", "implicit": "implicit",
                 "implicitfast": "implicitfast"}
