@@ -5,7 +5,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 CORES  ?= all
 
-.PHONY: reproduce test lint report clean-results venv
+.PHONY: reproduce test test-slurm lint report clean-results venv
 
 venv: $(STAMP)
 
@@ -35,6 +35,13 @@ reproduce: $(STAMP)
 test: $(STAMP)
 	$(BIN)/ruff check src tests workflow
 	$(BIN)/python -m pytest -q
+
+# The smoke pipeline through workflow/profiles/slurm on a real single-node SLURM that
+# tests/slurm/single_node.sh brings up (as root; it installs Debian's SLURM if missing) and
+# tears down; prints "SKIPPED" and succeeds where it cannot (not root, no apt-get).
+# Not part of `make test`.
+test-slurm: $(STAMP)
+	tests/slurm/single_node.sh $(BIN)/python -m pytest -q -p no:cacheprovider -m slurm tests/test_slurm.py
 
 lint: $(STAMP)
 	$(BIN)/ruff check src tests workflow
