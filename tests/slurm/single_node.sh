@@ -6,8 +6,9 @@
 # As root, installs Debian's slurmctld, slurmd, slurm-client and munge if they are missing
 # (apt-get, services are not started by the install), writes a minimal slurm.conf for this
 # machine (host name, CPUs and memory read from it; one partition; no accounting) into a
-# temporary directory, starts a private munged (own key and socket), slurmctld and slurmd,
-# waits until the node is idle, then runs COMMAND with
+# temporary directory (linked from /etc/slurm/slurm.conf for the run, where srun inside a job
+# looks for it; skipped if that file exists already), starts a private munged (own key and
+# socket), slurmctld and slurmd, waits until the node is idle, then runs COMMAND with
 #   SLURM_CONF, CABLEFK_SLURM=1, CABLEFK_SLURM_PARTITION, CABLEFK_SLURM_ACCOUNT
 # in its environment. Whatever happens (trap on EXIT, INT, TERM), it cancels the cluster's
 # jobs and stops exactly the daemons it started, by their process ids.
@@ -63,6 +64,13 @@ for d in slurmctld slurmd; do
     fi
 done
 
+# The plugin's job step runs srun with SLURM_* dropped from its environment (SLURM_CONF too),
+# so srun inside a job reads the compiled-in default path: ours is linked there for the run.
+SYSCONF=/etc/slurm/slurm.conf
+if [ -e "$SYSCONF" ] || [ -L "$SYSCONF" ]; then
+    skip "$SYSCONF exists (another SLURM set-up); not ours to replace"
+fi
+
 HOST=$(hostname -s)
 CPUS=$(nproc)
 # RealMemory as slurmd measures it (MB), so the node is not drained for "low memory".
@@ -108,6 +116,9 @@ cleanup() {
     fi
     if [ $rc != 0 ] && [ -d "$T/log" ]; then
         for f in "$T"/log/*.log; do [ -f "$f" ] && { log "--- tail of $f"; tail -20 "$f" >&2; }; done
+    fi
+    if [ -L "$SYSCONF" ] && [ "$(readlink "$SYSCONF")" = "$T/slurm.conf" ]; then
+        rm -f "$SYSCONF"
     fi
     [ -n "${CABLEFK_SLURM_KEEP:-}" ] && log "kept $T" || rm -rf "$T"
     exit $rc
@@ -169,6 +180,7 @@ NodeName=$HOST CPUs=$CPUS RealMemory=$MEM State=UNKNOWN
 PartitionName=$PARTITION Nodes=$HOST Default=YES MaxTime=INFINITE State=UP
 EOF
 export SLURM_CONF=$CONF
+mkdir -p "$(dirname "$SYSCONF")" && ln -s "$CONF" "$SYSCONF" || { log "cannot link $SYSCONF"; exit 1; }
 VERSION=$(sinfo --version 2>/dev/null)
 
 start slurmctld slurmctld -D -i -f "$CONF"

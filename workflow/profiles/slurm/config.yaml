@@ -12,3 +12,4 @@ default-resources:
   slurm_partition: "your_partition" # change: a CPU partition
   mem_mb: 2000
   runtime: 30
+slurm-status-command: squeue
