@@ -41,7 +41,7 @@ test: $(STAMP)
 # tears down; prints "SKIPPED" and succeeds where it cannot (not root, no apt-get).
 # Not part of `make test`.
 test-slurm: $(STAMP)
-	tests/slurm/single_node.sh $(BIN)/python -m pytest -q -p no:cacheprovider -s -m slurm tests/test_slurm.py
+	tests/slurm/single_node.sh $(BIN)/python -m pytest -q -p no:cacheprovider -s -m slurm --basetemp=/tmp/cablefk-test-slurm tests/test_slurm.py
 
 lint: $(STAMP)
 	$(BIN)/ruff check src tests workflow

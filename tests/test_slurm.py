@@ -6,10 +6,11 @@ brings up a single-node one (tests/slurm/single_node.sh) and runs this module ag
 (from ``CABLEFK_SLURM_ACCOUNT`` / ``CABLEFK_SLURM_PARTITION``) are passed on the command line,
 and the first status check comes after 2 s instead of the plugin's 40 (test speed only).
 
-What a cluster user does: start the run, lose it part-way (SIGTERM: snakemake cancels its
-own jobs; SIGKILL, a lost login session: the jobs stay in the queue and are cancelled by
-hand), unlock, rerun; the outputs must equal an uninterrupted local run's, and no job may be
-left in the queue.
+What a cluster user does: start the run, stop or lose it part-way, and rerun. Ctrl-C
+(SIGINT): snakemake cancels its jobs (scancel). SIGTERM: it submits nothing more and exits
+once its running jobs have finished. SIGKILL (a lost login session): the jobs stay in the
+queue; they are cancelled by hand and the directory unlocked. The final rerun's outputs must
+equal an uninterrupted local run's, and no job may be left in the queue.
 """
 
 from __future__ import annotations
@@ -96,7 +97,7 @@ def kill_after_jobs_finish(proc: subprocess.Popen, log: Path, n_jobs: int,
     assert proc.poll() is None, "the run ended before it could be killed:\n" + tail(log)
     assert len(done) >= n_jobs and running, f"no kill point in {timeout} s:\n" + tail(log)
     os.killpg(proc.pid, sig)
-    proc.wait(timeout=120)
+    proc.wait(timeout=600)      # SIGTERM: until the running jobs have finished
     return done, running
 
 
@@ -121,18 +122,27 @@ def clean_queue():
     assert not left, f"jobs left in the queue: {left}"
 
 
-def test_slurm_profile_after_sigterm_and_sigkill_gives_the_same_outputs(
-        local_run, tmp_path, clean_queue):
+def test_slurm_profile_after_interrupts_gives_the_same_outputs(local_run, tmp_path,
+                                                               clean_queue):
     workdir = tmp_path / "smoke_slurm"
     workdir.mkdir()
     started = time.perf_counter()
 
-    # 1. SIGTERM part-way: snakemake cancels the jobs it has in the queue and exits.
+    # 1a. Ctrl-C (SIGINT) part-way: snakemake cancels the jobs it has in the queue and exits.
+    log0 = tmp_path / "run0_sigint.log"
+    done0, running0 = kill_after_jobs_finish(start(workdir, log0), log0, 1, signal.SIGINT)
+    assert not wait_for_empty_queue(), "SIGINT left jobs in the queue:\n" + tail(log0)
+    states = squeue()
+    assert "CANCELLED" in {states.get(j) for j in running0}, (states, running0, tail(log0))
+
+    # 1b. SIGTERM part-way: snakemake submits nothing more, waits for its running jobs to
+    # finish, and exits.
     log1 = tmp_path / "run1_sigterm.log"
     done1, running1 = kill_after_jobs_finish(start(workdir, log1), log1, 2, signal.SIGTERM)
     assert not wait_for_empty_queue(), "SIGTERM left jobs in the queue:\n" + tail(log1)
     states = squeue()
-    assert "CANCELLED" in {states.get(j) for j in running1}, (states, running1, tail(log1))
+    assert {states.get(j) for j in running1} == {"COMPLETED"}, (states, running1, tail(log1))
+    assert "Will exit after finishing currently running jobs" in log1.read_text()
 
     # 2. SIGKILL part-way (a lost login session): the submitted jobs stay in the queue.
     log2 = tmp_path / "run2_sigkill.log"
@@ -170,8 +180,9 @@ def test_slurm_profile_after_sigterm_and_sigkill_gives_the_same_outputs(
                          capture_output=True, text=True, timeout=120)
     assert "Nothing to be done" in dry.stdout + dry.stderr
     assert_same_outputs(local_run, workdir)
-    print(f"\n[slurm] {os.environ.get('CABLEFK_SLURM_VERSION', 'SLURM')}: SIGTERM after "
-          f"{len(done1)} jobs done ({len(running1)} running, cancelled by snakemake), SIGKILL "
-          f"after {len(done2)} more ({len(orphans)} left in the queue, cancelled by hand), "
+    print(f"\n[slurm] {os.environ.get('CABLEFK_SLURM_VERSION', 'SLURM')}: SIGINT after "
+          f"{len(done0)} jobs done ({len(running0)} running, cancelled by snakemake), SIGTERM "
+          f"after {len(done1)} more ({len(running1)} running, waited for), SIGKILL after "
+          f"{len(done2)} more ({len(orphans)} left in the queue, cancelled by hand), "
           f"rerun submitted {submitted} jobs and ran {local} local rules; "
           f"{elapsed:.0f} s for the three runs")

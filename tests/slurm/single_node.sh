@@ -60,7 +60,7 @@ fi
 
 for d in slurmctld slurmd; do
     if pgrep -x "$d" >/dev/null; then
-        skip "a $d is already running here (pid $(pgrep -x "$d" | tr '\n' ' ')); not ours to touch"
+        skip "a $d is already running here (pid $(pgrep -d " " -x "$d")); not ours to touch"
     fi
 done
 
