@@ -73,10 +73,16 @@ def wait_for_empty_queue(timeout: float = 60) -> dict[str, str]:
     return active
 
 
+#: Every snakemake this module started (each in its own session, as from a login shell).
+STARTED: list[subprocess.Popen] = []
+
+
 def start(workdir: Path, log: Path) -> subprocess.Popen:
     with open(log, "w") as fh:
-        return subprocess.Popen(slurm_cmd(workdir), cwd=workdir, stdout=fh,
+        proc = subprocess.Popen(slurm_cmd(workdir), cwd=workdir, stdout=fh,
                                 stderr=subprocess.STDOUT, start_new_session=True)
+    STARTED.append(proc)
+    return proc
 
 
 def kill_after_jobs_finish(proc: subprocess.Popen, log: Path, n_jobs: int,
@@ -114,8 +120,13 @@ def local_run(tmp_path_factory) -> Path:
 
 @pytest.fixture
 def clean_queue():
-    """Whatever happens in the test, cancel what it leaves in the queue (and fail on it)."""
+    """Whatever happens in the test (a failure, Ctrl-C), stop the snakemake runs it started
+    and cancel what it leaves in the queue (and fail on that)."""
     yield
+    for proc in STARTED:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait(timeout=60)
     left = squeue(ACTIVE)
     if left:
         subprocess.run(["scancel", *left], timeout=30, check=False)
@@ -185,4 +196,4 @@ def test_slurm_profile_after_interrupts_gives_the_same_outputs(local_run, tmp_pa
           f"after {len(done1)} more ({len(running1)} running, waited for), SIGKILL after "
           f"{len(done2)} more ({len(orphans)} left in the queue, cancelled by hand), "
           f"rerun submitted {submitted} jobs and ran {local} local rules; "
-          f"{elapsed:.0f} s for the three runs")
+          f"{elapsed:.0f} s for the four runs")

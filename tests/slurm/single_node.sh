@@ -92,6 +92,8 @@ cleanup() {
         scancel --full --quiet $(squeue -h -o %i) 2>/dev/null
         for _ in $(seq 60); do [ -z "$(squeue -h -t running,completing -o %i 2>/dev/null)" ] && break; sleep 0.5; done
     fi
+    # Job steps (slurmstepd) outlive their job by a moment.
+    for _ in $(seq 75); do pgrep -x slurmstepd >/dev/null || break; sleep 0.2; done
     # Stop in reverse start order: slurmd, slurmctld, munged.
     for ((i = ${#PIDS[@]} - 1; i >= 0; i--)); do
         pid=${PIDS[i]}
@@ -108,6 +110,11 @@ cleanup() {
     for ((i = 0; i < ${#PIDS[@]}; i++)); do
         kill -0 "${PIDS[i]}" 2>/dev/null && left+=" ${NAMES[i]}:${PIDS[i]}"
     done
+    # No SLURM daemon ran here before (checked at start), so none may be left now, nor a job
+    # step slurmd started (munged: ours by pid only; a system one may run beside it).
+    for d in slurmctld slurmd slurmstepd; do
+        pgrep -x "$d" >/dev/null && left+=" $d:$(pgrep -d, -x "$d")"
+    done
     if [ -n "$left" ]; then
         log "still running:$left"
         [ $rc = 0 ] && rc=1
@@ -123,9 +130,14 @@ cleanup() {
     [ -n "${CABLEFK_SLURM_KEEP:-}" ] && log "kept $T" || rm -rf "$T"
     exit $rc
 }
+CHILD=""
+on_signal() {  # forward to COMMAND, let it finish its own clean-up, then ours (EXIT trap)
+    [ -n "$CHILD" ] && kill -TERM "$CHILD" 2>/dev/null && wait "$CHILD" 2>/dev/null
+    exit "$1"
+}
 trap cleanup EXIT
-trap 'exit 130' INT
-trap 'exit 143' TERM
+trap 'on_signal 130' INT
+trap 'on_signal 143' TERM
 
 start() {  # start NAME CMD... : a daemon in the foreground of a background job, pid recorded
     local name=$1; shift
@@ -201,4 +213,8 @@ log "node $HOST idle; running: $*"
 
 export CABLEFK_SLURM=1 CABLEFK_SLURM_PARTITION=$PARTITION CABLEFK_SLURM_ACCOUNT=$ACCOUNT
 export CABLEFK_SLURM_VERSION=$VERSION
-"$@"
+# In the background, so that a signal to this script is handled at once (traps wait for a
+# foreground command to end).
+"$@" &
+CHILD=$!
+wait "$CHILD"
