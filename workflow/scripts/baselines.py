@@ -6,14 +6,13 @@ import time
 import numpy as np
 import pandas as pd
 
+from cablefk import streams
 from cablefk.data.dataset import dataset_arrays, row_mask
 from cablefk.files import rule_log, write_table
 from cablefk.learn import baselines as bl
 from cablefk.learn.fk import OUTPUTS, FKModel, error_stats, validation_split
 from cablefk.model.robot import Robot
 from cablefk.physics.statics import StaticsParams, lowest_equilibrium
-
-STAGE = 51  # random draws of this rule: validation split, RBF subset, eq. 5 subset and starts
 
 sm = snakemake  # noqa: F821
 
@@ -25,7 +24,7 @@ def main() -> None:
     df = pd.read_parquet(sm.input.dataset)
     L, P = dataset_arrays(df, "train", limit)
     Lt, Pt = dataset_arrays(df, "test", limit)
-    rng = np.random.default_rng(np.random.SeedSequence([seed, STAGE]))
+    rng = streams.rng(seed, "baselines")
     fit, val = validation_split(len(L), sm.params.lolimot["validation_fraction"], rng)
     timing_rows = Lt[: min(len(Lt), 500)]
     rows = []

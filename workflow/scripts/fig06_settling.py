@@ -4,17 +4,14 @@ The physical model (real mass and inertia, the config's free-joint damping, no f
 masses) is released at rest from random poses inside every cable length, at fixed lengths.
 """
 
-import zlib
 
 import mujoco
 import numpy as np
 
-from cablefk import files
+from cablefk import files, streams
 from cablefk.model.robot import Robot
 from cablefk.physics import sim
 from cablefk.report import plots
-
-STAGE = zlib.crc32(b"cablefk.fig06_settling")
 
 
 def release_poses(robot, lengths, rest, cfg, rng, tries=100_000):
@@ -51,7 +48,7 @@ def main(sm) -> None:
     cfg = sm.params.figure
     lengths = robot.ik(np.r_[cfg["position"], 0.0, 0.0, 0.0])
     rest = sim.settle(robot, lengths, params=params)
-    rng = np.random.default_rng(np.random.SeedSequence([int(sm.params.seed), STAGE]))
+    rng = streams.rng(sm.params.seed, "fig06_settling")
     poses = release_poses(robot, lengths, rest.pose, cfg, rng)
     model = sim.build_model(robot, params)  # physical: speedup 1
     model.tendon_range[:, 1] = lengths

@@ -8,13 +8,12 @@ adds seeded Gaussian noise to every cable length and settles the robot in MuJoCo
 import numpy as np
 import pandas as pd
 
+from cablefk import streams
 from cablefk.data.dataset import dataset_arrays
 from cablefk.files import atomic_path, rule_log
 from cablefk.learn.fk import OUTPUTS
 from cablefk.model.robot import Robot
 from cablefk.physics.sim import SimParams, settle_many
-
-STAGE = {"test": 52, "train": 53}  # separate random streams for the two parts
 
 sm = snakemake  # noqa: F821
 
@@ -24,7 +23,7 @@ def main() -> None:
     robot = Robot.from_config(sm.params.robot)
     L, P = dataset_arrays(pd.read_parquet(sm.input.dataset), part)
     count = int(sm.params.n_samples)
-    rng = np.random.default_rng(np.random.SeedSequence([sm.params.seed, STAGE[part]]))
+    rng = streams.rng(sm.params.seed, f"offmanifold_{part}")
     pick = np.sort(rng.choice(len(L), size=min(count, len(L)), replace=False))
     noise = rng.normal(0.0, float(sm.params.length_noise_m), size=(len(pick), L.shape[1]))
     perturbed = np.maximum(L[pick] + noise, 1e-4)  # a cable length stays positive

@@ -7,14 +7,11 @@ import time
 import numpy as np
 import pandas as pd
 
-from cablefk import files
+from cablefk import files, streams
 from cablefk.data import dataset
 from cablefk.learn.fk import FKModel
 from cablefk.model.robot import Robot, rotation
 from cablefk.physics import sim, statics
-
-#: Stage id of this table in the seed tree: SeedSequence([config seed, STAGE]).
-STAGE = 402
 
 
 def timed(fn, items) -> tuple[np.ndarray, list]:
@@ -129,7 +126,7 @@ def main(sm) -> None:
     if "split" in frame and (mask & (frame["split"] == "test").to_numpy()).any():
         mask &= (frame["split"] == "test").to_numpy()
     rows = np.flatnonzero(mask)
-    rng = np.random.default_rng(np.random.SeedSequence([int(sm.params.seed), STAGE]))
+    rng = streams.rng(sm.params.seed, "fk_methods")
     rows = np.sort(rng.choice(rows, size=min(int(cfg["fk_methods_samples"]), len(rows)),
                               replace=False))
     L = frame[dataset.length_columns(robot.n_cables)].to_numpy(float)[rows]

@@ -1,8 +1,8 @@
 """Rule train_fk: the paper-faithful, validation-selected and improved FK models."""
 
-import numpy as np
 import pandas as pd
 
+from cablefk import streams
 from cablefk.data.dataset import dataset_arrays
 from cablefk.files import rule_log, write_json
 from cablefk.learn.fk import OUTPUTS, train_models
@@ -21,7 +21,7 @@ def main() -> None:
     # Off-manifold samples (offmanifold.train_augment) go to the improved model only.
     extra = (dataset_arrays(pd.read_parquet(sm.input.augment), None, limit)
              if sm.params.train_augment else None)
-    rng = np.random.default_rng(np.random.SeedSequence([sm.params.seed, STAGE]))
+    rng = streams.rng(sm.params.seed, "fk_training")
     out = train_models(L, poses, robot, sm.params.lolimot, rng, extra=extra)
 
     out[out["controller"]].save(sm.output.controller)

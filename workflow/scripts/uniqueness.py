@@ -13,13 +13,10 @@ import numpy as np
 import pandas as pd
 from tqdm import tqdm
 
-from cablefk import files
+from cablefk import files, streams
 from cablefk.data import dataset
 from cablefk.model.robot import Robot
 from cablefk.physics import sim, statics, uniqueness
-
-#: Stage id of this study in the seed tree: SeedSequence([config seed, STAGE]).
-STAGE = 401
 
 
 def pct(part: int, whole: int) -> str:
@@ -101,7 +98,7 @@ def main(sm) -> None:
         match_tol=float(cfg["match_tol_m"]))
     frame = pd.read_parquet(sm.input.dataset)
     rows = np.flatnonzero(dataset.kept_mask(frame, sm.params.angle_limit_deg))
-    seed = np.random.SeedSequence([int(sm.params.seed), STAGE])
+    seed = streams.seed_sequence(sm.params.seed, "uniqueness")
     pick_seed, study_seed = seed.spawn(2)
     count = min(int(cfg["n_length_sets"]), len(rows))
     chosen = np.sort(np.random.default_rng(pick_seed).choice(rows, size=count, replace=False))

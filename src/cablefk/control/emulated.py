@@ -36,6 +36,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from cablefk import streams
 from cablefk.control.plant import MujocoPlant
 from cablefk.model.robot import Robot
 
@@ -44,9 +45,6 @@ FloatArray = NDArray[np.float64]
 #: Imperfections in the order the report lists them.
 IMPERFECTIONS = ("cable_axial_stiffness", "cable_density", "anchor_error",
                  "encoder_resolution", "actuator_lag")
-
-#: Random stream of the anchor errors, spawned from the config seed.
-_STAGE_ID = 6
 
 
 @dataclasses.dataclass(frozen=True)
@@ -128,7 +126,7 @@ class Imperfections:
         """``(n, 3)`` anchor errors, m (zeros when off; seeded draw otherwise)."""
         if self.anchor_error == 0:
             return np.zeros((n, 3))
-        rng = np.random.default_rng(np.random.SeedSequence([self.seed, _STAGE_ID]))
+        rng = streams.rng(self.seed, "emulated_anchors")
         return rng.normal(0.0, self.anchor_error, size=(n, 3))
 
 

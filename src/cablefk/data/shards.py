@@ -19,7 +19,6 @@ table, flagged and counted, never silently).
 from __future__ import annotations
 
 import dataclasses
-import zlib
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -28,14 +27,12 @@ import numpy as np
 import pandas as pd
 from numpy.typing import NDArray
 
+from cablefk import streams
 from cablefk.data.dataset import POSE_COLUMNS, columns, kept_mask
 from cablefk.data.sweeps import SweepParams, sweep_lengths
 from cablefk.files import atomic_path
 from cablefk.model.robot import Robot
 from cablefk.physics.sim import Settler, SettleResult, SimParams
-
-#: Stream of the train/test split: ``SeedSequence([seed, SPLIT_STAGE])``.
-SPLIT_STAGE = zlib.crc32(b"cablefk.dataset.split")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -117,7 +114,7 @@ def assign_split(df: pd.DataFrame, params: DatasetParams, seed: int,
             f"dataset: only {keep.size} kept samples (converged, angles within "
             f"{angle_limit_deg} deg) but dataset.n_train + dataset.n_test = {need}; widen the "
             "sweeps bounds, refine sweeps.spacing, or lower the split sizes")
-    rng = np.random.default_rng(np.random.SeedSequence([int(seed), SPLIT_STAGE]))
+    rng = streams.rng(seed, "dataset_split")
     order = rng.permutation(keep)
     split = np.full(len(df), "dropped", dtype=object)
     split[keep] = "spare"
