@@ -8,9 +8,6 @@ from cablefk.files import rule_log, write_json
 from cablefk.learn.fk import OUTPUTS, train_models
 from cablefk.model.robot import Robot
 
-#: Stage id of this rule's random draws (validation split), see docs/CONTRIBUTING.md.
-STAGE = 5
-
 sm = snakemake  # noqa: F821
 
 
