@@ -5,7 +5,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 CORES  ?= all
 
-.PHONY: reproduce test lint report clean-results venv
+.PHONY: reproduce test test-fast lint report clean-results venv
 
 venv: $(STAMP)
 
@@ -32,9 +32,15 @@ reproduce: $(STAMP)
 	$(BIN)/python -m cablefk.report.readme README.md headline=reports/headline.md && \
 	$(BIN)/snakemake --cores 1 --configfile config.yaml --report reports/report.html
 
+# Two tiers: `make test-fast` runs the unit and property tests (not the smoke pipeline runs,
+# marked slow; ~15 s); `make test` runs everything, and requires the compiled FK kernel
+# (CABLEFK_REQUIRE_EXTENSION=1: here a C compiler is part of the set-up), as .ci/run does.
 test: $(STAMP)
 	$(BIN)/ruff check src tests workflow
-	$(BIN)/python -m pytest -q
+	CABLEFK_REQUIRE_EXTENSION=1 $(BIN)/python -m pytest -q
+
+test-fast: $(STAMP)
+	$(BIN)/python -m pytest -q -m "not slow"
 
 lint: $(STAMP)
 	$(BIN)/ruff check src tests workflow

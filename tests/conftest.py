@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import shutil
+import subprocess
 from pathlib import Path
 
 import numpy as np
@@ -11,6 +13,19 @@ import yaml
 from cablefk.model.robot import Robot
 
 REPO = Path(__file__).resolve().parents[1]
+
+
+def in_git_checkout(path: Path = REPO) -> bool:
+    """True when ``path`` is inside a git work tree and git is on PATH."""
+    if shutil.which("git") is None:
+        return False
+    proc = subprocess.run(["git", "-C", str(path), "rev-parse", "--is-inside-work-tree"],
+                          capture_output=True, text=True, check=False)
+    return proc.returncode == 0 and proc.stdout.strip() == "true"
+
+
+#: Mark of the tests that read git metadata (skipped in an unpacked source tree).
+needs_git = pytest.mark.skipif(not in_git_checkout(), reason="not a git checkout")
 
 
 def load_repo_config() -> dict:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import functools
+import importlib.util
 import os
 import pickle
 import subprocess
@@ -18,14 +19,25 @@ from cablefk.learn.lolimot import LoLiMoTRegressor
 
 from .conftest import ROBOTS
 
-pytestmark = pytest.mark.skipif(
-    os.environ.get("CABLEFK_NO_EXTENSION", "0") not in ("", "0"),
-    reason="CABLEFK_NO_EXTENSION is set: this process runs the numpy path on purpose")
+#: The tests of the compiled path run where it is loaded: not where the extension did not
+#: build, nor where CABLEFK_NO_EXTENSION=1 asks for the numpy path on purpose.
+needs_kernel = pytest.mark.skipif(
+    kernel.BACKEND != "c", reason="the compiled kernel is not loaded (not built, or "
+                                  "CABLEFK_NO_EXTENSION is set)")
 
 
+def _flag(name: str) -> bool:
+    return os.environ.get(name, "0") not in ("", "0")
+
+
+@pytest.mark.skipif(not _flag("CABLEFK_REQUIRE_EXTENSION"),
+                    reason="CABLEFK_REQUIRE_EXTENSION is not set (make test and .ci/run set it)")
 def test_the_extension_is_built():
-    # The speed goals of reports/performance.csv depend on it: `make venv` compiles it.
-    assert kernel.BACKEND == "c", "cablefk.learn._fastfk did not build: reinstall with a C compiler"
+    # The speed goals of reports/performance.csv depend on it: `make venv` compiles it. Only
+    # environments that promise a C compiler require it; elsewhere the numpy path is correct.
+    built = importlib.util.find_spec("cablefk.learn._fastfk") is not None
+    assert built, "cablefk.learn._fastfk did not build: reinstall with a C compiler"
+    assert kernel.BACKEND == "c" or _flag("CABLEFK_NO_EXTENSION")
 
 
 def _dataset(robot, n: int, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
@@ -53,6 +65,7 @@ def _numpy_predict(model: FKModel, L: np.ndarray) -> np.ndarray:
     return model._fused.predict_numpy(model._transform(np.atleast_2d(L)))
 
 
+@needs_kernel
 @pytest.mark.parametrize("features", FEATURE_SETS)
 @pytest.mark.parametrize("robot_name", sorted(ROBOTS))
 def test_compiled_query_equals_the_numpy_path(robot_name, features):
@@ -62,6 +75,7 @@ def test_compiled_query_equals_the_numpy_path(robot_name, features):
     np.testing.assert_allclose(compiled, _numpy_predict(model, L), rtol=1e-12, atol=1e-14)
 
 
+@needs_kernel
 @pytest.mark.parametrize("features", FEATURE_SETS)
 def test_single_sample_equals_batch_bit_for_bit(features):
     model, L = _model("paper", features)
@@ -75,6 +89,7 @@ def test_single_sample_equals_batch_bit_for_bit(features):
     assert np.array_equal(model.predict(strided), batch[7])
 
 
+@needs_kernel
 def test_threads_do_not_change_the_result():
     model, L = _model("uneven", "trilateration+lengths")
     X = np.tile(L, (12, 1))  # 14,400 rows: split into 2 and 3 blocks
@@ -83,6 +98,7 @@ def test_threads_do_not_change_the_result():
     assert np.array_equal(model.predict(X, threads=3), one)
 
 
+@needs_kernel
 def test_far_from_the_data_the_normalisation_stays_exact():
     # 3 m away every raw validity underflows: the numpy path needs its shifted fallback,
     # the kernel shifts always. Both give the nearest neuron's local model.
@@ -93,6 +109,7 @@ def test_far_from_the_data_the_normalisation_stays_exact():
     np.testing.assert_allclose(compiled, model._fused._check_and_shift(far), rtol=1e-11)
 
 
+@needs_kernel
 def test_non_finite_lengths_are_refused_with_the_row():
     model, L = _model("paper", "trilateration")
     bad = L[:3].copy()
@@ -107,6 +124,7 @@ def test_non_finite_lengths_are_refused_with_the_row():
         kernel.batch(model._query, X, threads=2)  # the second block's row, numbered globally
 
 
+@needs_kernel
 def test_single_regressor_uses_the_kernel_too():
     rng = np.random.default_rng(3)
     X = rng.uniform(-1, 1, (400, 2))
@@ -120,6 +138,7 @@ def test_single_regressor_uses_the_kernel_too():
         reg.predict_one(X[0, :1])
 
 
+@needs_kernel
 def test_pickling_keeps_the_compiled_path():
     model, L = _model("three_cable", "trilateration+lengths")
     copy = pickle.loads(pickle.dumps(model))
@@ -145,6 +164,7 @@ def test_numpy_fallback_gives_the_same_poses(tmp_path):
                                rtol=1e-12, atol=1e-14)
 
 
+@needs_kernel
 def test_bad_thread_counts_and_kernel_arrays_are_refused(monkeypatch):
     model, L = _model("paper", "lengths")
     with pytest.raises(ValueError, match="threads"):

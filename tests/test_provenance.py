@@ -9,7 +9,7 @@ import pytest
 
 from cablefk.report import provenance
 
-from .conftest import REPO
+from .conftest import REPO, needs_git
 
 
 def test_config_hash_ignores_key_order_but_not_values():
@@ -18,6 +18,7 @@ def test_config_hash_ignores_key_order_but_not_values():
     assert a != provenance.config_hash({"x": 2, "y": [1, 2]})
 
 
+@needs_git
 def test_collect_reads_benchmark_files(tmp_path):
     bench = tmp_path / "dataset_shard_0.tsv"
     bench.write_text("s\th:m:s\tmax_rss\n12.5\t0:00:12\t300.2\n")
@@ -27,6 +28,7 @@ def test_collect_reads_benchmark_files(tmp_path):
     assert len(record["git"]["commit"]) == 40
 
 
+@needs_git
 def test_full_rebuild_record_has_the_wall_time_and_commit(tmp_path):
     path = tmp_path / "full_rebuild.json"
     provenance.record_full_rebuild(path, started=time.time() - 42.0, repo=REPO)
