@@ -4,42 +4,13 @@ The physical model (real mass and inertia, the config's free-joint damping, no f
 masses) is released at rest from random poses inside every cable length, at fixed lengths.
 """
 
-
 import mujoco
 import numpy as np
 
 from cablefk import files, streams
 from cablefk.model.robot import Robot
-from cablefk.physics import sim
+from cablefk.physics import release, sim
 from cablefk.report import plots
-
-
-def release_poses(robot, lengths, rest, cfg, rng, tries=100_000):
-    """Random poses around the rest pose with every cable within its length (rejection)."""
-    poses = []
-    for _ in range(tries):
-        pose = np.r_[rest[:3] + rng.uniform(-1, 1, 3) * cfg["release_offset"],
-                     np.radians(rng.uniform(-1, 1, 3) * cfg["release_angle_deg"])]
-        if np.all(robot.ik(pose) <= lengths):
-            poses.append(pose)
-            if len(poses) == cfg["releases"]:
-                return np.array(poses)
-    raise ValueError("figures.settling: too few feasible release poses; lower "
-                     "release_offset or release_angle_deg")
-
-
-def simulate(model, data, robot, pose, duration, every=5):
-    """Time (s), COM (m) and potential energy m g z (J) of a release at rest from ``pose``."""
-    mujoco.mj_resetData(model, data)  # time 0, at rest, no warm start
-    data.qpos[:7] = sim.pose_to_qpos(pose)
-    mujoco.mj_forward(model, data)
-    count = int(round(duration / (model.opt.timestep * every)))
-    t, com = np.zeros(count + 1), np.zeros((count + 1, 3))
-    com[0] = data.xpos[1]
-    for k in range(1, count + 1):
-        mujoco.mj_step(model, data, nstep=every)
-        t[k], com[k] = data.time, data.xpos[1]
-    return t, com, robot.weight * com[:, 2]
 
 
 def main(sm) -> None:
@@ -49,14 +20,13 @@ def main(sm) -> None:
     lengths = robot.ik(np.r_[cfg["position"], 0.0, 0.0, 0.0])
     rest = sim.settle(robot, lengths, params=params)
     rng = streams.rng(sm.params.seed, "fig06_settling")
-    poses = release_poses(robot, lengths, rest.pose, cfg, rng)
-    model = sim.build_model(robot, params)  # physical: speedup 1
-    model.tendon_range[:, 1] = lengths
+    poses = release.release_poses(robot, lengths, rest.pose, cfg, rng)
+    model = release.physical_model(robot, params, lengths)
     data = mujoco.MjData(model)
     fig, axes = plots.figure(2, 2, figsize=(8, 6), sharex=True)
     finals = []
     for k, pose in enumerate(poses):
-        t, com, pe = simulate(model, data, robot, pose, float(cfg["duration"]))
+        t, com, pe = release.simulate_release(model, data, robot, pose, float(cfg["duration"]))
         finals.append(np.linalg.norm(com[-1] - rest.pose[:3]))
         for j, ax in enumerate(axes.flat[:3]):
             ax.plot(t, 1e3 * com[:, j], lw=1, color=f"C{k}", label=f"release {k + 1}")
