@@ -6,7 +6,7 @@ import pandas as pd
 
 from cablefk import files
 from cablefk.data import dataset
-from cablefk.model.robot import Robot, rotation
+from cablefk.model.robot import Robot
 from cablefk.physics import shells, statics
 from cablefk.report import plots
 
@@ -14,14 +14,6 @@ MARKS = {"shells": ("v", "C4", "lowest point of the outer shells (lower bound)")
          "socp": ("*", "C3", "SOCP at the MuJoCo orientation"),
          "eq5": ("o", "none", "eq. 5 (multi-start SLSQP)"),
          "mujoco": ("x", "k", "MuJoCo rest pose")}
-
-
-def lowest_points(robot, lengths, pose, params) -> dict[str, np.ndarray]:
-    socp = statics.lowest_point_fixed_orientation(robot, lengths, rotation(pose[3:]))
-    eq5 = statics.lowest_equilibrium(robot, lengths, params=params)
-    shells = statics.outer_ball_lowest_point(robot, lengths)
-    return {"shells": shells.position, "socp": socp.position, "eq5": eq5.pose[:3],
-            "mujoco": pose[:3]}
 
 
 def mark(ax, points: dict[str, np.ndarray], dims: list[int]) -> None:
@@ -38,9 +30,7 @@ def draw_3d(ax, robot, lengths, pose, points, grid_points) -> None:
     attach = robot.attachment_points(pose)
     view = [points["socp"] - 0.03, points["socp"] + 0.03]
     if box is not None:
-        axes = [np.linspace(box[0][k], box[1][k], grid_points) for k in range(3)]
-        grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
-        inside = grid[shells.shell_count(robot, lengths, grid) == robot.n_cables]
+        inside = shells.points_inside(robot, lengths, box, grid_points)
         step = max(1, len(inside) // 5000)  # a readable cloud
         cloud = ax.scatter(*inside[::step].T, c=inside[::step, 2], cmap="viridis", s=2,
                            alpha=0.3, label="inside all shells (eq. 6)")
@@ -101,7 +91,7 @@ def main(sm) -> None:
                                  cfg["example_row"], cfg["example_fraction"])
     lengths = frame[dataset.length_columns(robot.n_cables)].to_numpy(float)[row]
     pose = frame[list(dataset.POSE_COLUMNS)].to_numpy(float)[row]
-    points = lowest_points(robot, lengths, pose, params)
+    points = statics.lowest_points(robot, lengths, pose, params)
     gap_um = 1e6 * np.linalg.norm(points["socp"] - points["mujoco"])
     bound_mm = 1e3 * (points["mujoco"][2] - points["shells"][2])
     fig = plots.plt.figure(figsize=(11, 4.8))

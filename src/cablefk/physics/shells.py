@@ -79,6 +79,14 @@ def intersection_box(robot: Robot, lengths: ArrayLike, points_per_axis: int = 48
     return np.maximum(pts.min(axis=0) - step, lo), np.minimum(pts.max(axis=0) + step, hi)
 
 
+def points_inside(robot: Robot, lengths: ArrayLike, box: tuple[FloatArray, FloatArray],
+                  points_per_axis: int) -> FloatArray:
+    """``(k, 3)`` points (m) of a regular grid over ``box`` that lie inside every shell."""
+    axes = [np.linspace(box[0][k], box[1][k], points_per_axis) for k in range(3)]
+    grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
+    return grid[shell_count(robot, lengths, grid) == robot.n_cables]
+
+
 def vertical_slice(robot: Robot, lengths: ArrayLike, y: float, x_range: Sequence[float],
                    z_range: Sequence[float], points: int = 200,
                    taut: bool = True) -> tuple[FloatArray, FloatArray, NDArray[np.int_]]:

@@ -693,6 +693,22 @@ def lowest_equilibrium(robot: Robot, lengths: ArrayLike, starts: int | ArrayLike
 
 
 # --------------------------------------------------------------------------- validation
+def lowest_points(robot: Robot, lengths: ArrayLike, pose: ArrayLike,
+                  params: StaticsParams | None = None) -> dict[str, FloatArray]:
+    """The lowest point of one length set four ways (the paper's Fig. 5), each ``(3,)`` m.
+
+    ``shells``: the outer shells' lowest point (a lower bound); ``socp``: the
+    fixed-orientation SOCP at ``pose``'s orientation; ``eq5``: multi-start eq. 5;
+    ``mujoco``: ``pose[:3]``, the simulator's rest position (``pose`` is ``(6,)``, m and rad).
+    """
+    pose = np.asarray(pose, dtype=float)
+    socp = lowest_point_fixed_orientation(robot, lengths, rotation(pose[3:]))
+    eq5 = lowest_equilibrium(robot, lengths, params=params)
+    shells = outer_ball_lowest_point(robot, lengths)
+    return {"shells": shells.position, "socp": socp.position, "eq5": eq5.pose[:3],
+            "mujoco": pose[:3]}
+
+
 def validate_rest_poses(robot: Robot, lengths: ArrayLike, poses: ArrayLike, tensions: ArrayLike,
                         solver: _SOCPBase | None = None) -> dict[str, FloatArray]:
     """Re-solve the fixed-orientation SOCP at each rest orientation and compare.
