@@ -6,10 +6,8 @@ from cablefk import files
 from cablefk.data import dataset
 from cablefk.model.robot import Robot
 
-sm = snakemake  # noqa: F821
 
-
-def main() -> None:
+def main(sm) -> None:
     robot = Robot.from_config(sm.params.robot)
     df = pd.read_parquet(sm.input.dataset)
     table = dataset.summary(df, sm.params.angle_limit_deg, robot.n_cables)
@@ -28,5 +26,5 @@ def main() -> None:
                       md_path=sm.output.md)
 
 
-with files.rule_log(sm):
-    main()
+with files.rule_log(snakemake):  # noqa: F821
+    main(snakemake)  # noqa: F821

@@ -4,13 +4,11 @@ from cablefk import files
 from cablefk.model.robot import Robot
 from cablefk.physics import sim
 
-sm = snakemake  # noqa: F821
 
-
-def main() -> None:
+def main(sm) -> None:
     robot = Robot.from_config(sm.params.robot)
     files.write_text(sim.model_xml(robot, sim.SimParams.from_config(sm.params.sim)), sm.output[0])
 
 
-with files.rule_log(sm):
-    main()
+with files.rule_log(snakemake):  # noqa: F821
+    main(snakemake)  # noqa: F821
