@@ -13,3 +13,9 @@ robot:
     - [0.025981, -0.015, 0.01]
   mass: 0.4             # kg
   inertia: [0.002, 0.002, 0.003]  # kg m^2, about the COM
+figures:                # a shorter settling figure: this run is built once, beside the smoke run
+  settling:
+    releases: 2         # count
+    duration: 1.5       # s
+uniqueness:             # fewer length sets
+  n_length_sets: 2      # count

@@ -24,6 +24,8 @@ from .conftest import REPO
 
 SNAKEMAKE = str(Path(sys.executable).with_name("snakemake"))
 SMOKE = REPO / "tests" / "smoke_config.yaml"
+#: Merged over the smoke config: the same run on a 3-cable robot (not the paper's).
+SMOKE_3CABLE = REPO / "tests" / "smoke_config_3cable.yaml"
 #: Columns that hold wall-clock measurements; everything else must be byte-stable.
 TIMING_COLUMN = re.compile(r"(_s|_ms|_us|_per_s|seconds|speedup|ratio|wall.*)$")
 #: Comparison rows whose value is a measured time (eq. 5 query time in control periods).
@@ -32,16 +34,17 @@ TIMING_ROW = re.compile(r"^claim_optimisation_slow")
 TIMING_FILE = re.compile(r"(performance|provenance|benchmarks|report\.html)")
 
 
-def snakemake_cmd(workdir: Path, *extra: str) -> list[str]:
+def snakemake_cmd(workdir: Path, *extra: str, configs: tuple[Path, ...] = (SMOKE,)) -> list[str]:
     return [SNAKEMAKE, "-s", str(REPO / "Snakefile"), "--directory", str(workdir),
-            "--configfile", str(SMOKE), "--cores", "2", "--rerun-incomplete", "--quiet",
-            "rules", *extra]
+            "--configfile", *map(str, configs), "--cores", "2", "--rerun-incomplete",
+            "--quiet", "rules", *extra]
 
 
-def run_pipeline(workdir: Path, *extra: str, timeout: float = 600) -> None:
+def run_pipeline(workdir: Path, *extra: str, timeout: float = 600,
+                 configs: tuple[Path, ...] = (SMOKE,)) -> None:
     workdir.mkdir(parents=True, exist_ok=True)
-    proc = subprocess.run(snakemake_cmd(workdir, *extra), cwd=workdir, capture_output=True,
-                          text=True, timeout=timeout)
+    proc = subprocess.run(snakemake_cmd(workdir, *extra, configs=configs), cwd=workdir,
+                          capture_output=True, text=True, timeout=timeout)
     assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-5000:]
 
 
@@ -94,9 +97,10 @@ def smoke_run(tmp_path_factory) -> Path:
     return workdir
 
 
-def expected_targets(workdir: Path) -> list[str]:
+def expected_targets(workdir: Path, configs: tuple[Path, ...] = (SMOKE,)) -> list[str]:
     """The inputs of `rule all` for the smoke config, read from the dry-run summary."""
-    proc = subprocess.run([*snakemake_cmd(workdir)[:-2], "--summary"], cwd=workdir,
+    proc = subprocess.run([*snakemake_cmd(workdir, configs=configs)[:-2], "--summary"],
+                          cwd=workdir,
                           capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stderr[-3000:]
     lines = [ln.split("\t") for ln in proc.stdout.splitlines()[1:] if ln.strip()]
@@ -114,6 +118,25 @@ def test_smoke_pipeline_builds_every_target(smoke_run):
     proc = subprocess.run([*snakemake_cmd(smoke_run)[:-2], "-n"], cwd=smoke_run,
                           capture_output=True, text=True, timeout=120)
     assert "Nothing to be done" in proc.stdout + proc.stderr
+
+
+@pytest.mark.slow
+def test_smoke_pipeline_on_a_3_cable_robot_builds_every_target(tmp_path):
+    """Every rule on a robot that is not the paper's (built once: no determinism rerun)."""
+    configs = (SMOKE, SMOKE_3CABLE)
+    workdir = tmp_path / "smoke_3cable"
+    started = time.perf_counter()
+    run_pipeline(workdir, configs=configs)
+    print(f"3-cable smoke pipeline wall time: {time.perf_counter() - started:.1f} s")
+    targets = expected_targets(workdir, configs)
+    assert "reports/table01_geometry.csv" in targets
+    for target in targets:
+        path = workdir / target
+        assert path.is_file() and path.stat().st_size > 0, target
+    table1 = pd.read_csv(workdir / "reports" / "table01_geometry.csv")
+    assert table1["parameter"].tolist()[:4] == ["a1", "a2", "a3", "b1"]
+    data = pd.read_parquet(workdir / "results" / "dataset.parquet")
+    assert {"l3"} <= set(data.columns) and "l4" not in data.columns and data["converged"].any()
 
 
 @pytest.mark.slow
