@@ -185,3 +185,13 @@ def test_one_cable_ik_is_distance_from_anchor_minus_attachment(length, b):
                 inertia=[1e-3, 1e-3, 1e-3])
     pose = np.array([0.0, 0.0, 1.0 - length - b, 0.0, 0.0, 0.0])
     assert one.ik(pose)[0] == pytest.approx(length, rel=1e-12)
+
+
+def test_rotation_angle_of_relative_rotations():
+    from cablefk.model.robot import rotation, rotation_angle
+
+    a = rotation(np.array([[0.1, -0.2, 0.3], [0.0, 0.0, 0.0]]))
+    b = rotation(np.array([[0.1, -0.2, 0.3 + 0.25], [0.0, 0.4, 0.0]]))
+    rel = np.swapaxes(a, 1, 2) @ b
+    np.testing.assert_allclose(rotation_angle(rel), [0.25, 0.4], atol=1e-12)
+    assert rotation_angle(np.eye(3)) == 0.0  # a single matrix gives a scalar angle

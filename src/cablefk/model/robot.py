@@ -57,6 +57,15 @@ def rotation(angles: ArrayLike) -> FloatArray:
     return rot
 
 
+def rotation_angle(rot: ArrayLike) -> FloatArray:
+    """Rotation angles (rad, in ``[0, pi]``) of ``(..., 3, 3)`` rotation matrices.
+
+    For the angle between two orientations pass ``R_a^T R_b``.
+    """
+    rot = np.asarray(rot, dtype=float)
+    return np.arccos(np.clip((np.trace(rot, axis1=-2, axis2=-1) - 1) / 2, -1.0, 1.0))
+
+
 def angles_from_rotation(rot: ArrayLike) -> FloatArray:
     """Canonical ``[alpha, beta, gamma]`` (rad) of rotation matrices, inverse of :func:`rotation`.
 

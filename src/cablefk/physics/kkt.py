@@ -21,7 +21,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from cablefk.model.robot import Robot, angles_from_rotation, rotation
+from cablefk.model.robot import Robot, angles_from_rotation, rotation, rotation_angle
 
 FloatArray = NDArray[np.float64]
 
@@ -239,7 +239,7 @@ def refine(robot: Robot, poses: ArrayLike, lengths: ArrayLike, taut: ArrayLike,
     _, strict = _second_order(robot, c_out, rot_out, lam_out, loaded)
     ok &= second
     shift = np.linalg.norm(c_out - p0[:, :3], axis=1)
-    turn = np.degrees(_rotation_angle(np.swapaxes(rot0, 1, 2) @ rot_out))
+    turn = np.degrees(rotation_angle(np.swapaxes(rot0, 1, 2) @ rot_out))
     # At a neutral equilibrium the angles are not set by the lengths (the EE can spin about a
     # line through its centre of mass), so only the move of the centre of mass is checked.
     ok &= (shift <= max_shift) & ((turn <= max_shift_deg) | ~strict)
@@ -247,11 +247,6 @@ def refine(robot: Robot, poses: ArrayLike, lengths: ArrayLike, taut: ArrayLike,
     # Taut means carrying load: a cable at its length with zero tension counts as slack.
     loaded &= ok[:, None]
     return out, np.where(loaded, lam_out, 0.0), loaded, ok, ~strict & ok
-
-
-def _rotation_angle(rot: FloatArray) -> FloatArray:
-    """Rotation angles (rad) of ``(m, 3, 3)`` matrices."""
-    return np.arccos(np.clip((np.trace(rot, axis1=1, axis2=2) - 1) / 2, -1.0, 1.0))
 
 
 def _tangent_space(robot: Robot, c: FloatArray, rot: FloatArray, lam: FloatArray,

@@ -17,7 +17,7 @@ import pandas as pd
 from numpy.typing import ArrayLike, NDArray
 
 from cablefk.learn.fk import FKModel
-from cablefk.model.robot import Robot, rotation
+from cablefk.model.robot import Robot, rotation, rotation_angle
 from cablefk.physics import sim, statics
 
 FloatArray = NDArray[np.float64]
@@ -49,8 +49,7 @@ def row(key: str, method: str, times: ArrayLike, positions: ArrayLike, poses: Ar
     if poses is not None:
         p = np.asarray(poses, dtype=float)
         rel = np.swapaxes(rotation(truth[ok, 3:]), 1, 2) @ rotation(p[ok, 3:])
-        cos = np.clip((np.trace(rel, axis1=1, axis2=2) - 1) / 2, -1, 1)
-        ang[ok] = np.degrees(np.arccos(cos))
+        ang[ok] = np.degrees(rotation_angle(rel))
 
     def stat(fn, values):
         return float(fn(values[ok])) if ok.any() and np.isfinite(values[ok]).any() else np.nan

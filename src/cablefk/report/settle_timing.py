@@ -18,7 +18,7 @@ import pandas as pd
 from numpy.typing import NDArray
 
 from cablefk.data import sweeps
-from cablefk.model.robot import Robot, rotation
+from cablefk.model.robot import Robot, rotation, rotation_angle
 from cablefk.physics import sim, statics
 
 FloatArray = NDArray[np.float64]
@@ -45,7 +45,7 @@ def differences(ref: FloatArray, poses: FloatArray,
     """
     pos = np.linalg.norm(poses[:, :3] - ref[:, :3], axis=1) * 1e3
     rel = np.swapaxes(rotation(ref[:, 3:]), 1, 2) @ rotation(poses[:, 3:])
-    ang = np.degrees(np.arccos(np.clip((np.trace(rel, axis1=1, axis2=2) - 1) / 2, -1, 1)))
+    ang = np.degrees(rotation_angle(rel))
     ang = np.where(neutral, 0.0, ang)
     differ = (pos > DIFFER_MM_DEG) | (ang > DIFFER_MM_DEG)
     return np.nanmax(pos), np.nanmax(ang), int(np.sum(differ))
