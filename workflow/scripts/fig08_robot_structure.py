@@ -1,4 +1,4 @@
-"""Fig. 8: the 4-cable spatial robot in 3-D, drawn from the config geometry at its home pose."""
+"""Fig. 8: the spatial robot of the config (any cable count) in 3-D at its home pose."""
 
 import numpy as np
 
