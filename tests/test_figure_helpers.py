@@ -35,3 +35,27 @@ def test_model_posed_rendered_or_drawn():
     assert len(ax.lines) == model.ntendon + 12  # one path per tendon, 12 edges of the EE box
     plots.close(fig)
     assert isinstance(model, mujoco.MjModel)
+
+
+def test_shell_figures_draw_one_shell_and_the_intersection():
+    from cablefk.physics import shells, statics
+    from cablefk.report import shell_figures
+
+    robot = paper_robot()
+    lengths = robot.ik(np.array([0.0, 0.0, 0.08, 0.0, 0.0, 0.0]))
+    rest = sim.settle(robot, lengths)
+    inner, outer = shells.shell_radii(robot, lengths)
+    fig = plots.plt.figure()
+    ax3 = fig.add_subplot(1, 2, 1, projection="3d")
+    shell_figures.draw_shell_3d(ax3, robot.anchors[0], inner[0], outer[0], rest.pose[:3])
+    ax = fig.add_subplot(1, 2, 2)
+    shell_figures.draw_shell_slice(ax, robot.anchors[0], inner[0], outer[0], 0.014, lengths[0],
+                                   zoom=True)
+    assert len(ax.lines) >= 2 and len(ax3.collections) >= 2
+    plots.close(fig)
+    points = statics.lowest_points(robot, lengths, rest.pose, statics.StaticsParams(starts=2))
+    fig = plots.plt.figure()
+    ax = fig.add_subplot(1, 2, 2)
+    shell_figures.draw_intersection_slice(ax, robot, lengths, points, 40, 16)
+    assert "inside all 4 shells" in ax.get_title()
+    plots.close(fig)
