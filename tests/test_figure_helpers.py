@@ -1,0 +1,61 @@
+"""Drawing helpers of the figures: block-diagram primitives and pictures of the MuJoCo model."""
+
+import mujoco
+import numpy as np
+
+from cablefk.physics import sim
+from cablefk.report import diagram, mujoco_view, plots
+
+from .conftest import paper_robot
+
+
+def test_diagram_primitives_add_their_artists():
+    fig, ax = plots.figure()
+    assert diagram.block(ax, 1.0, 2.0, "PD", w=2.0, h=1.0) == (1.0, 0.5)
+    assert diagram.junction(ax, 3.0, 2.0) == 0.16
+    diagram.arrow(ax, (0.0, 0.0), (1.0, 0.0), "e")
+    diagram.line(ax, [(0.0, 0.0), (1.0, 1.0), (2.0, 1.0)])
+    assert len(ax.patches) == 2 and len(ax.lines) == 1
+    assert {t.get_text() for t in ax.texts} >= {"PD", "Σ", "e"}
+    plots.close(fig)
+
+
+def test_model_posed_rendered_or_drawn():
+    robot = paper_robot()
+    model = sim.build_model(robot, sim.SimParams())
+    pose = np.array([0.01, -0.02, 0.08, 0.05, 0.0, 0.1])
+    data = mujoco_view.data_at_pose(model, robot, pose)
+    assert np.allclose(data.xpos[1], pose[:3])
+    assert np.allclose(data.xmat[1].reshape(3, 3), robot.rotation(pose[3:]))
+    image = mujoco_view.render(model, data, pose[:3], 0.5, size=(60, 80))
+    assert image is None or image.shape == (60, 80, 3)
+    fig = plots.plt.figure()
+    ax = fig.add_subplot(projection="3d")
+    mujoco_view.draw_model(ax, model, data)
+    assert len(ax.lines) == model.ntendon + 12  # one path per tendon, 12 edges of the EE box
+    plots.close(fig)
+    assert isinstance(model, mujoco.MjModel)
+
+
+def test_shell_figures_draw_one_shell_and_the_intersection():
+    from cablefk.physics import shells, statics
+    from cablefk.report import shell_figures
+
+    robot = paper_robot()
+    lengths = robot.ik(np.array([0.0, 0.0, 0.08, 0.0, 0.0, 0.0]))
+    rest = sim.settle(robot, lengths)
+    inner, outer = shells.shell_radii(robot, lengths)
+    fig = plots.plt.figure()
+    ax3 = fig.add_subplot(1, 2, 1, projection="3d")
+    shell_figures.draw_shell_3d(ax3, robot.anchors[0], inner[0], outer[0], rest.pose[:3])
+    ax = fig.add_subplot(1, 2, 2)
+    shell_figures.draw_shell_slice(ax, robot.anchors[0], inner[0], outer[0], 0.014, lengths[0],
+                                   zoom=True)
+    assert len(ax.lines) >= 2 and len(ax3.collections) >= 2
+    plots.close(fig)
+    points = statics.lowest_points(robot, lengths, rest.pose, statics.StaticsParams(starts=2))
+    fig = plots.plt.figure()
+    ax = fig.add_subplot(1, 2, 2)
+    shell_figures.draw_intersection_slice(ax, robot, lengths, points, 40, 16)
+    assert "inside all 4 shells" in ax.get_title()
+    plots.close(fig)
