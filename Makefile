@@ -5,7 +5,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 CORES  ?= all
 
-.PHONY: reproduce test lint report clean-results venv
+.PHONY: reproduce verify smoke-reference test lint report clean-results venv
 
 venv: $(STAMP)
 
@@ -31,6 +31,27 @@ reproduce: $(STAMP)
 	{ [ $$full = 0 ] || $(BIN)/python -m cablefk.report.provenance full-rebuild reports/full_rebuild.json --started $$started; } && \
 	$(BIN)/python -m cablefk.report.readme README.md headline=reports/headline.md && \
 	$(BIN)/snakemake --cores 1 --configfile config.yaml --report reports/report.html
+
+# Did the rebuild reproduce the committed results? Compares reports/ and figures/ with git
+# HEAD (REV=<revision>, or AGAINST=<folder> holding reports/ and figures/) within the
+# tolerances of workflow/data/tolerances.yaml; timings are listed, not compared. Recomputes
+# nothing. ONLY="figures/fig05_workspace_intersection.png" checks just a partial rebuild.
+REV     ?= HEAD
+TOLERANCES := workflow/data/tolerances.yaml
+verify: $(STAMP)
+	$(BIN)/python -m cablefk.report.verify --spec $(TOLERANCES) --rev $(REV) \
+		$(if $(AGAINST),--against $(AGAINST)) $(if $(ONLY),--only $(ONLY))
+
+# Refresh the smoke references that `make test` compares the smoke run's tables with
+# (tests/data/smoke_reference/reports/): run after a change that is meant to move a number,
+# then commit them with that change.
+SMOKE_DIR := $(shell mktemp -u /tmp/cablefk_smoke_reference.XXXXXX)
+smoke-reference: $(STAMP)
+	$(BIN)/snakemake -s $(CURDIR)/Snakefile --directory $(SMOKE_DIR) \
+		--configfile $(CURDIR)/tests/smoke_config.yaml --cores 2 --quiet rules
+	$(BIN)/python -m cablefk.report.verify --spec $(TOLERANCES) --ours $(SMOKE_DIR) \
+		--refresh tests/data/smoke_reference reports
+	rm -rf $(SMOKE_DIR)
 
 test: $(STAMP)
 	$(BIN)/ruff check src tests workflow

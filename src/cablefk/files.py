@@ -15,6 +15,7 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pandas as pd
 
 
@@ -33,8 +34,61 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
             os.remove(tmp)
 
 
+#: Significant digits of every float a table is written with (CSV and Markdown). With 7 digits
+#: a float-order difference of 1e-13 relative (another CPU) changes a written digit about once
+#: in a million values, and the written value is still 200 times finer than the relative
+#: tolerance ``make verify`` allows (1e-5, workflow/data/tolerances.yaml).
+SIGNIFICANT_DIGITS = 7
+
+#: Finest step written per unit, read off a column name's suffix (``max_error_mm``) or, in a
+#: long table, the row's ``unit`` column. Values that are zero up to solver noise (the height
+#: gap of two tied minima, 1e-11 mm) are written as 0 instead of as noise; each step is 100
+#: times finer than the unit's tolerance in workflow/data/tolerances.yaml.
+UNIT_RESOLUTION: dict[str, float] = {
+    "mm": 1e-6, "m": 1e-9, "um": 1e-3, "deg": 1e-6, "rad": 1e-8, "pct": 1e-6, "%": 1e-6,
+    "n": 1e-9}
+
+
+def stable_float(value: float, resolution: float | None = None) -> float:
+    """``value`` rounded to ``resolution`` (if given) and to :data:`SIGNIFICANT_DIGITS`.
+
+    The result's shortest ``repr`` (what pandas writes) has at most that many digits, so the
+    written text is the same wherever the last bits of ``value`` came out differently. -0.0
+    becomes 0.0; NaN and infinities pass through.
+    """
+    if not np.isfinite(value):
+        return float(value)
+    if resolution:
+        value = round(value / resolution) * resolution
+    value = float(f"{value:.{SIGNIFICANT_DIGITS}g}")
+    return value if value != 0 else 0.0
+
+
+def _resolution(unit: Any) -> float | None:
+    return UNIT_RESOLUTION.get(str(unit).lower()) if isinstance(unit, str) else None
+
+
+def stable_frame(df: pd.DataFrame) -> pd.DataFrame:
+    """A copy of ``df`` with every float column rounded by :func:`stable_float` at its unit."""
+    out = df.copy()
+    units = df["unit"] if "unit" in df.columns else pd.Series([None] * len(df), index=df.index)
+    for col in df.columns:
+        if not pd.api.types.is_float_dtype(df[col]):
+            continue
+        suffix = str(col).rsplit("_", 1)[-1] if "_" in str(col) else None
+        named = _resolution(suffix)
+        out[col] = [stable_float(v, named if named is not None else _resolution(u))
+                    for v, u in zip(df[col], units, strict=True)]
+    return out
+
+
 def markdown_table(df: pd.DataFrame, floatfmt: str = ".4g") -> str:
-    """A GitHub Markdown table of ``df`` (no index), numbers formatted with ``floatfmt``."""
+    """A GitHub Markdown table of ``df`` (no index), numbers formatted with ``floatfmt``.
+
+    Floats are first rounded as in the CSV (:func:`stable_frame`), so both twins show the
+    same number.
+    """
+    df = stable_frame(df)
 
     def fmt(value: Any) -> str:
         if isinstance(value, float):
@@ -59,12 +113,18 @@ def write_table(df: pd.DataFrame, csv_path: str | Path, title: str = "", notes: 
     """
     csv_path = Path(csv_path)
     md_path = Path(md_path) if md_path is not None else csv_path.with_suffix(".md")
-    with atomic_path(csv_path) as tmp:
-        df.to_csv(tmp, index=False, lineterminator="\n")
+    write_csv(df, csv_path)
     parts = [f"# {title}\n" if title else "", markdown_table(df, floatfmt)]
     if notes:
         parts.append("\n" + textwrap.dedent(notes).strip() + "\n")
     write_text("\n".join(p for p in parts if p), md_path)
+
+
+def write_csv(df: pd.DataFrame, path: str | Path) -> None:
+    """Write ``df`` as CSV (no index) atomically, floats at a stated precision
+    (:func:`stable_frame`), so a rebuild elsewhere writes the same bytes."""
+    with atomic_path(path) as tmp:
+        stable_frame(df).to_csv(tmp, index=False, lineterminator="\n")
 
 
 def write_text(text: str, path: str | Path) -> None:

@@ -1,0 +1,89 @@
+# How close a rebuilt output must be to the committed one for `make verify` (and for the smoke
+# references of `make test`) to call it reproduced. Read by cablefk.report.verify.
+#
+# A cell is within tolerance when |ours - committed| <= atol + rtol * |committed|, or, for an
+# `exact` quantity, when both are equal (as numbers, or as text for text cells). NaN equals NaN
+# only. The tolerance of a cell is the first that applies of:
+#   1. files.<glob>.rows / files.<glob>.columns (a row whose key matches, then a column name);
+#   2. exact_columns (counts, flags, labels);
+#   3. units.<unit>: the unit read off the column name's suffix (`max_error_mm` -> mm) or,
+#      in long tables, the row's `unit` column;
+#   4. default.
+# Tables are written (cablefk.files.SIGNIFICANT_DIGITS, UNIT_RESOLUTION) at least 100 times
+# finer than these tolerances (tests/test_verify.py checks it), so rounding at writing never
+# uses a tolerance up; the tolerances in turn are far below anything the reports claim (the
+# finest physical tolerance of the study is the dataset validation's 0.05 mm).
+
+# Any number without a more specific tolerance: relative 1e-5 (floating-point order on another
+# CPU moves the last of 16 digits, iterative solvers stopping one iteration apart the 10th).
+default: {rtol: 1.0e-5, atol: 1.0e-12}
+
+# Per unit. atol covers quantities that are zero up to solver noise (a tie's height gap, a
+# median SOCP residual): rounded at writing to UNIT_RESOLUTION, they sit at that resolution.
+units:
+  mm: {rtol: 1.0e-5, atol: 1.0e-4}    # 0.1 um: 500 x below the 0.05 mm validation tolerance
+  m: {rtol: 1.0e-5, atol: 1.0e-7}     # the same 0.1 um
+  um: {rtol: 1.0e-5, atol: 1.0e-1}    # the same 0.1 um
+  deg: {rtol: 1.0e-5, atol: 1.0e-4}   # 1e-4 deg: 0.2 um of attachment motion at 0.1 m
+  rad: {rtol: 1.0e-5, atol: 1.0e-6}   # the same, in rad
+  pct: {rtol: 1.0e-5, atol: 1.0e-4}   # percentage points: 1e-4 %
+  "%": {rtol: 1.0e-5, atol: 1.0e-4}
+  n: {rtol: 1.0e-5, atol: 1.0e-7}     # N: 1e-7 N against an EE weight of a few N
+  samples: exact                      # counts of samples
+  sweeps: exact
+
+# Counts and flags (text cells are always compared exactly): a rebuild that changes one changed a classification (the margins
+# that keep them stable are in reports/assumptions.md).
+exact_columns: '^(n|n_\w+|count|samples|converged|failed|queries|neurons\w*|socp_optimal|failing|completed|meets_goal)$'
+
+# Timings, and every number computed from one, live only in files whose name says so. They
+# are listed, never compared: a rebuild on another machine (or the same one, busy) moves them.
+timing:
+  files:
+    - "reports/performance*"
+    - "reports/provenance.json"
+    - "reports/full_rebuild.json"
+    - "reports/report.html"
+  # Timing columns that still sit in a non-timing table (the baselines' train_s / query_us
+  # until they move to a performance table), recognised by their unit suffix.
+  columns: '(_s|_ms|_us|_per_s|seconds|speedup|ratio|wall\w*)$'
+  # Rows (matched on the table's key) whose number is a timing.
+  rows: '^claim_optimisation_slow'
+
+# Never compared: not a pipeline output, or an output that is only a view of another
+# (each table's Markdown twin shows its CSV at 4 digits; the CSV is compared).
+ignore:
+  - "reports/*.md"
+  - "figures/.*"
+  - "reports/.*"
+
+# Files whose text is a verdict rather than a view: compared line by line, exactly, although
+# they match `ignore` above.
+compare_text:
+  - "reports/headline.md"
+  - "reports/assumptions.md"
+
+# Per file (glob): `key` columns match rows between the two tables (default: the first column
+# when its values are unique, else the row position); `rows` (regex on the key) and `columns`
+# give tolerances for this file only.
+files:
+  reports/nn_errors.csv:
+    key: [selection, output, split]
+  reports/offmanifold.csv:
+    key: [selection, inputs, output]
+  reports/emulated_experiment.csv:
+    key: [plant, case]
+  reports/uniqueness.csv:
+    key: [id]
+    rows:
+      '_mm$': {rtol: 1.0e-5, atol: 1.0e-4}   # distances and gaps, mm
+      '_pct$': {rtol: 1.0e-5, atol: 1.0e-4}  # shares, %
+      '.': exact                             # every other row is a count
+    columns:
+      share_pct: {rtol: 1.0e-9, atol: 1.0e-9}  # a count over a count
+  reports/dataset_summary.csv:
+    key: [quantity]
+  reports/comparison.csv:
+    key: [id]
+  reports/table01_geometry.csv:
+    key: [parameter]
