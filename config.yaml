@@ -130,6 +130,7 @@ uniqueness:             # the uniqueness study of the paper's claim C3 (rule uni
   releases: 10                  # simulated releases from random poses inside the workspace per set, count
   release_angle_deg: 45         # release angles uniform in +-this, deg (the workspace, angle_limit_deg)
   match_tol_m: 1.0e-4           # a rest pose within this of a minimum (COM, attachment points) is at it, m
+  match_margin: 2.0             # a rest within this factor of match_tol_m (either side) is reported as a near-tie, ratio (-)
 
 workspace:              # Figs. 4-5: shells of eq. 6 for one dataset sample
   example_row: null             # dataset row drawn; null = the all-taut kept sample nearest example_fraction

@@ -112,9 +112,59 @@ def test_uniqueness_study_is_independent_of_workers_and_counts_releases():
                                      statics.StaticsParams(), _StandInSettler, workers=2)
     pd.testing.assert_frame_equal(one, two, check_exact=True)
     assert (one["n_release_at_lowest"] == 2).all()
-    summary = uniqueness.summarise_uniqueness(one, cfg).set_index("quantity")["value"]
-    assert summary["simulated releases"] == 6
-    assert summary["releases at rest at the lowest minimum"] == 6
+    summary = uniqueness.summarise_uniqueness(one, cfg).set_index("id")["value"]
+    assert summary["releases"] == 6
+    assert summary["releases_at_lowest"] == 6
+    assert summary["releases_near_match_tol"] == 0
+
+
+class _FixedSettler:
+    """Comes to rest at one given pose, whatever the start."""
+
+    def __init__(self, pose):
+        self.pose = np.asarray(pose, float)
+
+    def settle(self, lengths, initial_pose=None):
+        return type("R", (), {"pose": self.pose, "converged": True})()
+
+
+def _tied_equilibrium(robot, lengths):
+    """Two minima, the second 1e-14 m above the first (a tie) and turned by 0.3 rad."""
+    eq = statics.lowest_equilibrium(robot, lengths, starts=2, seed=0)
+    other = eq.pose + np.array([0, 0, 1e-14, 0, 0, 0.3])
+    return type("Eq", (), {"status": statics.OPTIMAL, "pose": eq.pose,
+                           "minima": np.array([eq.pose, other])})()
+
+
+def test_a_release_at_a_tied_minimum_is_at_the_lowest():
+    robot = paper_robot()
+    lengths = robot.ik(np.array([0.0, 0.05, 0.1, 0, 0, 0]))
+    eq = _tied_equilibrium(robot, lengths)
+    cfg = uniqueness.UniquenessSettings(releases=2, match_tol=1e-4)
+    rng = np.random.default_rng(0)
+    tied = np.array([True, True])
+    out = uniqueness._releases(robot, lengths, eq, tied, rng, cfg, _FixedSettler(eq.minima[1]))
+    assert (out["n_release_at_lowest"], out["n_release_at_other_minimum"]) == (2, 0)
+    untied = uniqueness._releases(robot, lengths, eq, np.array([True, False]), rng, cfg,
+                                  _FixedSettler(eq.minima[1]))
+    assert (untied["n_release_at_lowest"], untied["n_release_at_other_minimum"]) == (0, 2)
+
+
+def test_a_rest_near_the_match_tolerance_is_reported_as_a_near_tie():
+    robot = paper_robot()
+    lengths = robot.ik(np.array([0.0, 0.05, 0.1, 0, 0, 0]))
+    eq = _tied_equilibrium(robot, lengths)
+    cfg = uniqueness.UniquenessSettings(releases=1, match_tol=1e-4, match_margin=2.0)
+    near = eq.pose + np.array([0.9e-4, 0, 0, 0, 0, 0])  # 0.9 x match_tol from the lowest
+    out = uniqueness._releases(robot, lengths, eq, np.array([True, False]),
+                               np.random.default_rng(0), cfg, _FixedSettler(near))
+    assert out["n_release_near_match_tol"] == 1 and out["n_release_at_lowest"] == 1
+    far = eq.pose + np.array([1e-9, 0, 0, 0, 0, 0])
+    out = uniqueness._releases(robot, lengths, eq, np.array([True, False]),
+                               np.random.default_rng(0), cfg, _FixedSettler(far))
+    assert out["n_release_near_match_tol"] == 0
+    with pytest.raises(ValueError, match="match_margin"):
+        uniqueness.UniquenessSettings(match_margin=1.0)
 
 
 def test_uniqueness_study_with_mujoco():

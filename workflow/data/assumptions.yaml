@@ -99,6 +99,13 @@ entries:
     reason: "Starts wider than the workspace look hard for other minima; comparing attachment points counts statically identical poses once."
     keys: [uniqueness.n_length_sets, uniqueness.starts, uniqueness.start_angle_deg, uniqueness.releases, uniqueness.match_tol_m]
     measured: "reports/uniqueness.md"
+  - id: uniqueness_margins
+    paper: "Sec. 2-1 ('comes to rest at the minimum of potential energy')"
+    question: "When is a release 'at the lowest pose', if two minima tie in height, or a rest lies near the match tolerance?"
+    decision: "A release is at the lowest when it rests at any minimum tied in height with the lowest (within statics.minima_height_tol_m); such sets and their releases are counted apart as near-ties (sets_tied_lowest, releases_at_tied_lowest). A rest whose distance to a minimum lies within a factor uniqueness.match_margin of uniqueness.match_tol_m is counted as usual and reported as a near-tie (releases_near_match_tol)."
+    reason: "Tied minima differ in height by solver noise (1e-14 m), so which one is 'the lowest' flips under a 1e-12 change of an input; both are at the minimum of potential energy, which is what the claim says. Margins far from the measured distances (rests at 1e-9 m, other minima mm away) keep the counts byte-stable; the near-tie rows show any case that is not."
+    keys: [statics.minima_height_tol_m, uniqueness.match_tol_m, uniqueness.match_margin]
+    measured: "reports/uniqueness.md (near-tie rows); `make verify` (counts exact)"
   - id: shell_centre
     paper: "eq. 6, Fig. 4"
     question: "The centre (x_i0, y_i0, z_i0) and b of eq. 6."

@@ -98,7 +98,7 @@ def main(sm) -> None:
     settings = uniqueness.UniquenessSettings(
         starts=int(cfg["starts"]), releases=int(cfg["releases"]),
         release_angle=float(np.deg2rad(cfg["release_angle_deg"])), workspace_angle=limit,
-        match_tol=float(cfg["match_tol_m"]))
+        match_tol=float(cfg["match_tol_m"]), match_margin=float(cfg["match_margin"]))
     frame = pd.read_parquet(sm.input.dataset)
     rows = np.flatnonzero(dataset.kept_mask(frame, sm.params.angle_limit_deg))
     seed = np.random.SeedSequence([int(sm.params.seed), STAGE])

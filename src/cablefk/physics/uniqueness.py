@@ -79,6 +79,9 @@ class UniquenessSettings:
         workspace_angle: minima with all angles within this are inside the workspace, rad.
         match_tol: a rest pose within this distance (COM and attachment points, m) of a
             minimum has come to rest at it.
+        match_margin: a rest pose whose distance to the nearest minimum lies within this
+            factor of ``match_tol`` (either side) is a near-tie of that classification:
+            counted as usual, and also reported as a near-tie (ratio, > 1).
     """
 
     starts: int = 50
@@ -86,12 +89,15 @@ class UniquenessSettings:
     release_angle: float = np.pi / 4
     workspace_angle: float = np.pi / 4
     match_tol: float = 5e-4
+    match_margin: float = 2.0
 
     def __post_init__(self) -> None:
         if self.starts < 1 or self.releases < 0:
             raise ValueError("uniqueness.starts must be >= 1 and uniqueness.releases >= 0")
         if not self.match_tol > 0:
             raise ValueError("uniqueness.match_tol_m: must be positive")
+        if not self.match_margin > 1:
+            raise ValueError("uniqueness.match_margin: must be a ratio > 1, e.g. 2")
 
 
 #: ``settler_factory(robot) -> object with .settle(lengths, initial_pose=...)`` returning a
@@ -126,6 +132,7 @@ def study_length_set(robot: Robot, lengths: ArrayLike, seed: np.random.SeedSeque
     spread = np.linalg.norm(eq.minima[tied, :3] - eq.minima[0, :3], axis=1)
     row["lowest_position_unique"] = bool(eq.n_local_minima) and bool(
         np.all(spread < params.minima_tol))
+    row["n_tied_lowest"] = int(tied.sum())
     row["wrench_residual_n"] = eq.residual
     # The paper's geometric argument (Fig. 5): the COM rests at the lowest point of the shell
     # intersection. The lowest point of the outer balls (L_i + |b_i|) is only a lower bound:
@@ -133,18 +140,25 @@ def study_length_set(robot: Robot, lengths: ArrayLike, seed: np.random.SeedSeque
     bound = statics.outer_ball_lowest_point(robot, lengths, tensions=False)
     row["shell_lowest_gap_m"] = float(eq.pose[2] - bound.position[2])
     row["shell_lowest_distance_m"] = float(np.linalg.norm(eq.pose[:3] - bound.position))
-    row |= _releases(robot, lengths, eq, np.random.default_rng(release_seed), settings,
+    row |= _releases(robot, lengths, eq, tied, np.random.default_rng(release_seed), settings,
                      settler)
     return row
 
 
 def _releases(robot: Robot, lengths: FloatArray, eq: statics.EquilibriumResult,
-              rng: np.random.Generator, settings: UniquenessSettings,
+              tied: NDArray[np.bool_], rng: np.random.Generator, settings: UniquenessSettings,
               settler: Any | None) -> dict[str, Any]:
-    """Release the simulated EE from random poses; where does it come to rest?"""
+    """Release the simulated EE from random poses; where does it come to rest?
+
+    ``tied`` ``(k,)`` marks the minima tied in height with the lowest (within the statics
+    height tolerance): a rest at any of them is at the lowest potential energy. Which of the
+    tied minima the solver lists first is decided by noise-level height differences (1e-14 m),
+    so counting only the first would let a 1e-12 change of an input move releases between
+    "at the lowest" and "at another minimum".
+    """
     out: dict[str, Any] = {"n_releases": 0, "n_release_converged": 0, "n_release_at_lowest": 0,
                            "n_release_at_lowest_position": 0, "n_release_at_other_minimum": 0,
-                           "release_max_distance_m": np.nan,
+                           "n_release_near_match_tol": 0, "release_max_distance_m": np.nan,
                            "release_max_com_distance_m": np.nan}
     if settler is None or settings.releases == 0 or eq.status != statics.OPTIMAL:
         return out
@@ -157,13 +171,17 @@ def _releases(robot: Robot, lengths: FloatArray, eq: statics.EquilibriumResult,
             continue
         out["n_release_converged"] += 1
         d = statics.pose_distance(robot, np.asarray(res.pose), eq.minima)
-        distances.append(d[0])
+        distances.append(float(d[tied].min()))
         com_distances.append(float(np.linalg.norm(np.asarray(res.pose)[:3] - eq.pose[:3])))
         out["n_release_at_lowest_position"] += int(com_distances[-1] < settings.match_tol)
-        if d[0] < settings.match_tol:
+        if distances[-1] < settings.match_tol:
             out["n_release_at_lowest"] += 1
         elif d.min() < settings.match_tol:
             out["n_release_at_other_minimum"] += 1
+        # Each of the three classifications above compares a distance with match_tol.
+        ratios = np.array([d.min(), distances[-1], com_distances[-1]]) / settings.match_tol
+        margin = settings.match_margin
+        out["n_release_near_match_tol"] += int(np.any((ratios > 1 / margin) & (ratios < margin)))
     if distances:
         out["release_max_distance_m"] = float(np.max(distances))
         out["release_max_com_distance_m"] = float(np.max(com_distances))
@@ -253,6 +271,8 @@ def summarise_uniqueness(table: pd.DataFrame, settings: UniquenessSettings) -> p
          int(ok["unique_lowest"].sum()), len(ok)),
         ("sets_unique_lowest_position", "sets whose lowest COM position is unique",
          int(ok["lowest_position_unique"].sum()), len(ok)),
+        ("sets_tied_lowest", "sets whose lowest minimum is a near-tie (another within the "
+         "height tolerance)", int((ok["n_tied_lowest"] > 1).sum()), len(ok)),
         ("median_gap_mm", "median height gap to the second minimum, mm",
          float(np.median(gaps_mm)) if len(multi) else np.nan, None),
         ("smallest_gap_mm", "smallest height gap to the second minimum, mm",
@@ -267,8 +287,13 @@ def summarise_uniqueness(table: pd.DataFrame, settings: UniquenessSettings) -> p
          if len(ok) else np.nan, None),
         ("releases", "simulated releases", rel, None),
         ("releases_settled", "releases that settled", conv, rel),
-        ("releases_at_lowest", "releases at rest at the lowest minimum",
+        ("releases_at_lowest", "releases at rest at the lowest minimum (or one tied with it)",
          int(table["n_release_at_lowest"].sum()), conv),
+        ("releases_at_tied_lowest", "of these, in sets whose lowest is a near-tie",
+         int(table.loc[table["n_tied_lowest"] > 1, "n_release_at_lowest"].sum()), conv),
+        ("releases_near_match_tol", f"releases at rest within a factor "
+         f"{settings.match_margin:g} of the match tolerance of a minimum (near-ties)",
+         int(table["n_release_near_match_tol"].sum()), conv),
         ("releases_at_lowest_position", "releases at rest at the lowest COM position",
          int(table["n_release_at_lowest_position"].sum()), conv),
         ("releases_at_other_minimum", "releases at rest at another local minimum",
