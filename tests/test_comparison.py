@@ -108,3 +108,16 @@ def test_variants_stand_beside_the_primary_row(published, run_dir):
     assert table.loc["mae", "ours"] == pytest.approx(2.0)
     assert table.loc["mae@alpha", "ours"] == pytest.approx(9.0)
     assert table.loc["mae@alpha", "verdict"] == "better"
+
+
+def test_a_timing_claim_carries_its_verdict_but_not_its_number(published, run_dir):
+    s = specs()
+    s["claim_x"] = {**s["claim_x"], "timing": "reports/performance.csv, x"}
+    row = comparison.compare(published, s, {"control": {"kp": 3.4}}, run_dir).set_index(
+        "id").loc["claim_x"]
+    assert row["verdict"] == "reproduced" and math.isnan(row["ours"])
+    assert "reports/performance.csv, x" in row["note"]
+    s["claim_x"]["claim"] = {"op": ">=", "threshold": 1.5}
+    row = comparison.compare(published, s, {"control": {"kp": 3.4}}, run_dir).set_index(
+        "id").loc["claim_x"]
+    assert row["verdict"] == "differs"

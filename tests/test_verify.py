@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
+import re
 import subprocess
 from pathlib import Path
 
@@ -94,7 +96,9 @@ def test_timing_columns_and_rows_are_not_compared(spec):
     assert diffs(ours, base(), spec) == []
     committed = table(id=["claim_optimisation_slow", "dataset_total"], ours=[11.76, 5.0])
     rebuilt = table(id=["claim_optimisation_slow", "dataset_total"], ours=[3.63, 5.0])
-    assert diffs(rebuilt, committed, spec, "reports/comparison.csv") == []
+    assert len(diffs(rebuilt, committed, spec, "reports/comparison.csv")) == 1
+    with_rows = dataclasses.replace(spec, timing_rows=re.compile("^claim_optimisation_slow"))
+    assert diffs(rebuilt, committed, with_rows, "reports/comparison.csv") == []
 
 
 def test_text_cells_are_exact(spec):

@@ -246,4 +246,5 @@ specs:
     column: median_ms
     times: {source: "config:control.rate", scale: 0.001}
     claim: {op: ">", threshold: 1}
+    timing: "reports/performance.csv, eq5_query_control_periods"
     note: "eq. 5 multi-start query time in control periods (> 1: too slow for the loop)"

@@ -89,3 +89,12 @@ control_realtime:
   column: value
   unit: x real time
   goal: {op: ">=", value: 10}
+eq5_query_control_periods:
+  area: FK methods
+  measure: "eq. 5 multi-start query time in control periods (the paper: too slow for online use)"
+  source: reports/performance_fk_methods.csv
+  where: {id: eq5_multistart}
+  column: median_ms
+  times: {source: "config:control.rate", scale: 0.001}
+  unit: control periods
+  goal: {op: ">", value: 1}

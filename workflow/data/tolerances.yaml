@@ -4,7 +4,8 @@
 # A cell is within tolerance when |ours - committed| <= atol + rtol * |committed|, or, for an
 # `exact` quantity, when both are equal (as numbers, or as text for text cells). NaN equals NaN
 # only. The tolerance of a cell is the first that applies of:
-#   1. files.<glob>.rows / files.<glob>.columns (a row whose key matches, then a column name);
+#   1. files.<glob>.columns, then files.<glob>.rows (a column name, then a row whose key
+#      matches a regex);
 #   2. exact_columns (counts, flags, labels);
 #   3. units.<unit>: the unit read off the column name's suffix (`max_error_mm` -> mm) or,
 #      in long tables, the row's `unit` column;
@@ -47,8 +48,10 @@ timing:
   # Timing columns that still sit in a non-timing table (the baselines' train_s / query_us
   # until they move to a performance table), recognised by their unit suffix.
   columns: '(_s|_ms|_us|_per_s|seconds|speedup|ratio|wall\w*)$'
-  # Rows (matched on the table's key) whose number is a timing.
-  rows: '^claim_optimisation_slow'
+  # Rows (a regex on the table's key) whose number is a timing: none today, since the
+  # comparison's timing claim (claim_optimisation_slow) carries only its verdict and its
+  # number lives in reports/performance.csv (eq5_query_control_periods).
+  # rows: '^claim_optimisation_slow'
 
 # Never compared: not a pipeline output, or an output that is only a view of another
 # (each table's Markdown twin shows its CSV at 4 digits; the CSV is compared).

@@ -80,6 +80,8 @@ rule performance:
     output:
         csv=report("reports/performance.csv", caption="../report/performance.rst", category="Report"),
         md="reports/performance.md",
+    params:
+        config=config,
     log:
         log_path("performance"),
     benchmark:

@@ -17,7 +17,7 @@ def main(sm) -> None:
 
     rows = []
     for gid, g in goals.items():
-        value = comparison.our_value(g, {}, read)
+        value = comparison.our_value(g, sm.params.config, read)
         op, target = g["goal"]["op"], float(g["goal"]["value"])
         rows.append({"id": gid, "area": g["area"], "measure": g["measure"], "value": value,
                      "unit": g["unit"], "goal": f"{op} {target:g}",

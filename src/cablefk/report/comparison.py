@@ -20,6 +20,9 @@ used), never typed in. Spec entry keys:
 - ``claim``: for ``claim_*`` ids: ``{op: ">=" | "<=" | ">" | "<", threshold: x}``: the claim is
   ``reproduced`` when ``ours op threshold`` holds and ``differs`` otherwise.
 - ``not_reproducible``: a reason; the row gets that verdict and no value.
+- ``timing``: where the number is published instead (a performance table): our value is a
+  timing, which another machine moves, so the row carries only the verdict (``ours`` empty)
+  and the comparison table stays byte-stable.
 - ``note``: one line shown with the row.
 
 An id's spec may also be a list of such entries, each with a ``variant`` name: the first
@@ -138,8 +141,11 @@ def _row(row_id: str, pub: float, unit: str, spec: Mapping[str, Any],
                 "note": spec["not_reproducible"]}
     ours = our_value(spec, config, read)
     verdict, tol = judge(pub, ours, spec)
+    note = spec.get("note", "")
+    if "timing" in spec:
+        ours, note = math.nan, f"{note} (a timing: the number is in {spec['timing']})".strip()
     return {"id": row_id, "published": pub, "ours": ours, "unit": unit, "verdict": verdict,
-            "tolerance": tol, "note": spec.get("note", "")}
+            "tolerance": tol, "note": note}
 
 
 def summary(table: pd.DataFrame) -> pd.DataFrame:
