@@ -19,17 +19,19 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
+import yaml
+
+from cablefk.report import verify
 
 from .conftest import REPO
 
 SNAKEMAKE = str(Path(sys.executable).with_name("snakemake"))
 SMOKE = REPO / "tests" / "smoke_config.yaml"
-#: Columns that hold wall-clock measurements; everything else must be byte-stable.
-TIMING_COLUMN = re.compile(r"(_s|_ms|_us|_per_s|seconds|speedup|ratio|wall.*)$")
-#: Comparison rows whose value is a measured time (eq. 5 query time in control periods).
-TIMING_ROW = re.compile(r"^claim_optimisation_slow")
-#: Files that exist to record timings or the machine; compared for presence only.
-TIMING_FILE = re.compile(r"(performance|provenance|benchmarks|report\.html)")
+#: Which files, columns and rows are timings, and every tolerance: the one spec `make verify`
+#: uses. Everything that is not a timing must be byte-stable between two runs.
+SPEC = verify.load_spec(REPO / "workflow" / "data" / "tolerances.yaml")
+#: The smoke run's tables as committed (`make smoke-reference` refreshes them).
+SMOKE_REFERENCE = REPO / "tests" / "data" / "smoke_reference"
 
 
 def snakemake_cmd(workdir: Path, *extra: str) -> list[str]:
@@ -58,13 +60,14 @@ def comparable_outputs(workdir: Path) -> dict[str, object]:
     out: dict[str, object] = {}
     for p in sorted(workdir.glob("results/**/*")) + sorted(workdir.glob("reports/*")):
         rel = str(p.relative_to(workdir))
-        if not p.is_file() or TIMING_FILE.search(rel) or p.name.startswith("."):
+        if not p.is_file() or SPEC.is_timing_file(rel) or p.name.startswith("."):
             continue
         if p.suffix == ".csv":
             df = pd.read_csv(p)
-            df = df.drop(columns=[c for c in df.columns if TIMING_COLUMN.search(str(c))])
+            df = df.drop(columns=[c for c in df.columns if SPEC.timing_columns.search(str(c))])
             if "id" in df.columns:
-                df = df[~df["id"].astype(str).str.match(TIMING_ROW)].reset_index(drop=True)
+                timing = df["id"].astype(str).map(lambda v: bool(SPEC.timing_rows.search(v)))
+                df = df[~timing].reset_index(drop=True)
             out[rel] = df
         elif p.suffix in {".parquet", ".json", ".xml"}:
             out[rel] = hashlib.sha256(p.read_bytes()).hexdigest()
@@ -165,3 +168,54 @@ def test_changing_one_key_reruns_only_what_depends_on_it(smoke_run, tmp_path):
     assert {"simulate_tracking", "tracking"} <= rules
     assert not rules & {"dataset_shard", "train_fk", "validation_equilibrium",
                         "fig08_robot_structure"}
+
+
+def verify_tables(ours: Path, reference: Path) -> list[verify.FileResult]:
+    """The `make verify` comparison of two runs' reports/ (tables and text verdicts)."""
+    return verify.compare_trees(verify.DirTree(ours, ["reports"]),
+                                verify.DirTree(reference, ["reports"]), SPEC)
+
+
+@pytest.mark.slow
+def test_smoke_numbers_match_the_committed_references(smoke_run):
+    """A change that moves a smoke number beyond its tolerance fails here, with the table
+    `make verify` prints; `make smoke-reference` refreshes the references when it is meant."""
+    results = verify_tables(smoke_run, SMOKE_REFERENCE)
+    assert not any(r.failed for r in results), verify.report(results)
+
+
+def counts(workdir: Path) -> dict[tuple[str, str, int], float]:
+    """Every integer-valued number of every compared table (file, column, row) -> value."""
+    found = {}
+    for p in sorted((workdir / "reports").glob("*.csv")):
+        rel = f"reports/{p.name}"
+        if SPEC.is_timing_file(rel):
+            continue
+        frame = pd.read_csv(p)
+        for col in frame.select_dtypes("number").columns:
+            if SPEC.timing_columns.search(str(col)):
+                continue
+            for i, v in enumerate(frame[col]):
+                if pd.notna(v) and float(v).is_integer() and v != 0:
+                    found[(rel, str(col), i)] = float(v)
+    return found
+
+
+@pytest.mark.slow
+def test_a_1e12_perturbation_reproduces_and_changes_no_count(smoke_run, tmp_path):
+    """One anchor coordinate moved by 1e-12 m, far below any physical tolerance: every table
+    passes the comparison with the unperturbed run and no count changes."""
+    config = yaml.safe_load((REPO / "config.yaml").read_text())
+    smoke = yaml.safe_load(SMOKE.read_text())
+    anchors = (smoke.get("robot") or {}).get("anchors", config["robot"]["anchors"])
+    anchors = [list(map(float, a)) for a in anchors]
+    anchors[0][0] += 1e-12
+    override = tmp_path / "perturbed.yaml"
+    override.write_text(yaml.safe_dump({"robot": {"anchors": anchors}}))
+    workdir = tmp_path / "smoke_perturbed"
+    run_pipeline(workdir, "--configfile", str(SMOKE), str(override))
+    # assumptions.md echoes the config this run used, perturbed anchor included, on purpose.
+    results = [r for r in verify_tables(workdir, smoke_run) if r.name != "reports/assumptions.md"]
+    assert not any(r.failed for r in results), verify.report(results)
+    before, after = counts(smoke_run), counts(workdir)
+    assert {k: v for k, v in before.items() if after.get(k) != v} == {}

@@ -113,7 +113,9 @@ def main(sm) -> None:
                  f"Fig. 5 (reproduced): workspace for lengths "
                  f"{np.round(1e3 * lengths, 1).tolist()} mm (dataset sample "
                  f"{dataset.sample_ids(frame)[row]})\nlowest point: SOCP vs MuJoCo "
-                 f"{gap_um:.2g} um apart; the outer shells' lowest point (projected onto the "
+                 # below 1 um the distance is solver noise, not a number worth printing
+                 f"{'agree within 1 um' if gap_um < 1 else f'{gap_um:.0f} um apart'}; "
+                 f"the outer shells' lowest point (projected onto the "
                  f"slice) lies {bound_mm:.2f} mm below the rest COM", fontsize=8)
 
 
