@@ -45,6 +45,8 @@ timing:
     - "reports/provenance.json"
     - "reports/full_rebuild.json"
     - "reports/report.html"
+    - "results/performance*"      # intermediate timing records (the smoke tests' comparisons)
+    - "results/benchmarks/*"
   # Timing columns that still sit in a non-timing table (the baselines' train_s / query_us
   # until they move to a performance table), recognised by their unit suffix.
   columns: '(_s|_ms|_us|_per_s|seconds|speedup|ratio|wall\w*)$'
