@@ -232,8 +232,19 @@ def test_written_precision_is_well_below_every_tolerance(spec):
     assert spec.default.rtol >= 100 * written
     for unit, resolution in files.UNIT_RESOLUTION.items():
         tol = spec.units[unit]
-        assert tol.atol / resolution >= 100 * (1 - 1e-9), unit
+        # An iteration count is written in whole steps and may move by one.
+        factor = 1 if unit == "steps" else 100
+        assert tol.atol / resolution >= factor * (1 - 1e-9), unit
         assert tol.rtol >= 100 * written, unit
+
+
+def test_the_unit_is_the_last_unit_word_of_a_column_name():
+    units = files.UNIT_RESOLUTION
+    assert files.column_unit("max_error_mm", units) == "mm"
+    assert files.column_unit("tension_max_pct_of_weight", units) == "pct"
+    assert files.column_unit("position_mae_rel_paper", units) == "rel"
+    assert files.column_unit("n_taut", units) is None
+    assert files.column_unit("rms", units) is None
 
 
 def test_float_noise_does_not_change_the_written_bytes(tmp_path):

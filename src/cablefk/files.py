@@ -10,7 +10,7 @@ import json
 import os
 import tempfile
 import textwrap
-from collections.abc import Iterator
+from collections.abc import Iterable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
@@ -40,13 +40,27 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
 #: tolerance ``make verify`` allows (1e-5, workflow/data/tolerances.yaml).
 SIGNIFICANT_DIGITS = 7
 
-#: Finest step written per unit, read off a column name's suffix (``max_error_mm``) or, in a
-#: long table, the row's ``unit`` column. Values that are zero up to solver noise (the height
-#: gap of two tied minima, 1e-11 mm) are written as 0 instead of as noise; each step is 100
-#: times finer than the unit's tolerance in workflow/data/tolerances.yaml.
+#: Finest step written per unit, read off a column's name (:func:`column_unit`) or, in a long
+#: table, the row's ``unit`` column. Values that are zero up to solver noise (the height gap
+#: of two tied minima, 1e-11 mm; a tension error of 1e-6 N) are written as 0 instead of as
+#: noise. Each step is 100 times finer than the unit's tolerance in
+#: workflow/data/tolerances.yaml, except ``steps``: an iteration count (a mean of counts) is
+#: written in whole steps. ``rel``: a ratio to a reference value (``mae_rel_paper``); ``-``:
+#: a dimensionless residual; ``n``: newton.
 UNIT_RESOLUTION: dict[str, float] = {
     "mm": 1e-6, "m": 1e-9, "um": 1e-3, "deg": 1e-6, "rad": 1e-8, "pct": 1e-6, "%": 1e-6,
-    "n": 1e-9}
+    "n": 1e-5, "rel": 1e-7, "-": 1e-9, "steps": 1.0}
+
+
+def column_unit(column: str, units: Iterable[str]) -> str | None:
+    """The unit a column's name states: its last ``_``-separated word that is one of ``units``,
+    never its first (``max_error_mm`` -> mm, ``tension_max_pct_of_weight`` -> pct,
+    ``position_mae_rel_paper`` -> rel, ``n_taut`` -> None)."""
+    known = {u.lower() for u in units}
+    for word in reversed(str(column).lower().split("_")[1:]):
+        if word in known:
+            return word
+    return None
 
 
 def stable_float(value: float, resolution: float | None = None) -> float:
@@ -75,8 +89,7 @@ def stable_frame(df: pd.DataFrame) -> pd.DataFrame:
     for col in df.columns:
         if not pd.api.types.is_float_dtype(df[col]):
             continue
-        suffix = str(col).rsplit("_", 1)[-1] if "_" in str(col) else None
-        named = _resolution(suffix)
+        named = _resolution(column_unit(col, UNIT_RESOLUTION))
         out[col] = [stable_float(v, named if named is not None else _resolution(u))
                     for v, u in zip(df[col], units, strict=True)]
     return out

@@ -7,8 +7,9 @@
 #   1. files.<glob>.columns, then files.<glob>.rows (a column name, then a row whose key
 #      matches a regex);
 #   2. exact_columns (counts, flags, labels);
-#   3. units.<unit>: the unit read off the column name's suffix (`max_error_mm` -> mm) or,
-#      in long tables, the row's `unit` column;
+#   3. units.<unit>: the unit read off the column's name (its last word that is a unit:
+#      `max_error_mm` -> mm, `tension_max_pct_of_weight` -> pct) or, in long tables, the
+#      row's `unit` column;
 #   4. default.
 # Tables are written (cablefk.files.SIGNIFICANT_DIGITS, UNIT_RESOLUTION) at least 100 times
 # finer than these tolerances (tests/test_verify.py checks it), so rounding at writing never
@@ -29,7 +30,13 @@ units:
   rad: {rtol: 1.0e-5, atol: 1.0e-6}   # the same, in rad
   pct: {rtol: 1.0e-5, atol: 1.0e-4}   # percentage points: 1e-4 %
   "%": {rtol: 1.0e-5, atol: 1.0e-4}
-  n: {rtol: 1.0e-5, atol: 1.0e-7}     # N: 1e-7 N against an EE weight of a few N
+  n: {rtol: 1.0e-5, atol: 1.0e-3}     # N: 1 mN, 50 x below the validation's 1 % of the EE weight
+  rel: {rtol: 1.0e-5, atol: 1.0e-5}   # ratio to a reference (mae_rel_paper): 1e-4 mm of 20 mm
+  "-": {rtol: 1.0e-5, atol: 1.0e-7}   # a dimensionless residual; its goal is 1e-6 or coarser
+  # The settling loop's mean iteration count: each sample stops on a convergence threshold,
+  # and a 1e-12 change of an input moves single samples by a step or two (measured: mean
+  # 48.25 -> 48.44 steps on the smoke run). Written in whole steps.
+  steps: {rtol: 2.0e-2, atol: 1.0}
   samples: exact                      # counts of samples
   sweeps: exact
 

@@ -23,12 +23,14 @@ import math
 import re
 import subprocess
 import sys
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any, Protocol
 
 import pandas as pd
 import yaml
+
+from cablefk.files import column_unit
 
 REPRODUCED, DIFFERS, TIMING, MISSING, NEW = "reproduced", "differs", "timing", "missing", "new"
 
@@ -118,12 +120,6 @@ class Spec:
             if candidate is not None and candidate in self.units:
                 return self.units[candidate]
         return self.default
-
-
-def column_unit(column: str, units: Iterable[str]) -> str | None:
-    """The unit a column name ends in (``max_error_mm`` -> ``mm``), if it is one of ``units``."""
-    suffix = column.rsplit("_", 1)[-1].lower() if "_" in column else None
-    return suffix if suffix in set(units) else None
 
 
 def _regex(doc: Mapping[str, Any], key: str, default: str = "(?!)") -> re.Pattern[str]:
