@@ -279,3 +279,26 @@ def test_refresh_copies_only_compared_files(trees, spec, tmp_path):
     again = verify.compare_trees(trees("ours"), verify.DirTree(dest, ["reports", "figures"]),
                                  spec)
     assert not any(r.failed for r in again)
+
+
+def _path_figure(noise: float, seed: int):
+    """A 3-D path and its error line that hold still at the end (as in Fig. 3)."""
+    from cablefk.report import plots
+
+    t = np.r_[np.linspace(0, 1, 2000), np.ones(300)]
+    xyz = np.c_[0.1 * np.cos(6 * t), 0.1 * np.sin(6 * t), 0.1 + 0.05 * t]
+    xyz = xyz * (1 + noise * np.random.default_rng(seed).standard_normal(xyz.shape))
+    fig = plots.plt.figure(figsize=(6, 3))
+    ax = fig.add_subplot(1, 2, 1, projection="3d")
+    ax.plot(*xyz.T, "k-", lw=1.1)
+    fig.add_subplot(1, 2, 2).plot(np.arange(len(t)), np.linalg.norm(xyz, axis=1), lw=1.0)
+    return fig
+
+
+def test_noise_level_data_changes_do_not_change_a_figure(tmp_path):
+    digests = set()
+    for k, noise in enumerate((0.0, 1e-13, 1e-13, 1e-13)):
+        path = tmp_path / f"f{k}.png"
+        files.save_figure(_path_figure(noise, seed=k), path)
+        digests.add(path.read_bytes())
+    assert len(digests) == 1

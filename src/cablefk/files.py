@@ -151,8 +151,61 @@ def write_json(obj: Any, path: str | Path) -> None:
     write_text(json.dumps(obj, indent=1, sort_keys=True) + "\n", path)
 
 
+def _round_out(low: float, high: float) -> tuple[float, float]:
+    """``(low, high)`` widened to multiples of a thousandth of the span's decade."""
+    span = high - low
+    if not (np.isfinite(span) and span > 0):
+        return low, high
+    step = 10.0 ** (np.floor(np.log10(span)) - 3)
+    return float(np.floor(low / step) * step), float(np.ceil(high / step) * step)
+
+
+def _round_grid(values: Any) -> Any:
+    """``values`` rounded to 1e-9 of their largest magnitude (non-numbers unchanged)."""
+    try:
+        data = np.asarray(values, dtype=float)
+    except (TypeError, ValueError):
+        return values
+    finite = np.abs(data[np.isfinite(data)])
+    if not finite.size or finite.max() == 0:
+        return values
+    step = 10.0 ** (np.floor(np.log10(finite.max())) - 9)
+    return np.round(data / step) * step
+
+
+def _round_line(line: Any) -> None:
+    if hasattr(line, "get_data_3d"):
+        line.set_data_3d(*(_round_grid(v) for v in line.get_data_3d()))
+    else:
+        line.set_data(_round_grid(line.get_xdata()), _round_grid(line.get_ydata()))
+
+
+def stable_drawing(fig) -> None:
+    """Make ``fig`` draw the same pixels under noise-level data changes: 3-D axis limits
+    rounded outward (by at most 0.1 % of their span), line vertices rounded.
+
+    A 3-D axes projects everything from its autoscaled data limits, so floating-point noise
+    in the data (1e-13 relative, another CPU) moves the whole projection; rounded limits are
+    the same for noise-level changes.
+
+    Every line's vertices are also rounded to 1e-9 of their magnitude: where a path holds
+    still (the EE at rest at the end of a run), noise-level steps between its vertices
+    otherwise turn the line's end cap and dash pattern at random.
+    """
+    for ax in fig.axes:
+        for line in ax.get_lines():
+            _round_line(line)
+        if getattr(ax, "name", "") != "3d":
+            continue
+        for get, put in ((ax.get_xlim3d, ax.set_xlim3d), (ax.get_ylim3d, ax.set_ylim3d),
+                         (ax.get_zlim3d, ax.set_zlim3d)):
+            put(*_round_out(*get()))
+
+
 def save_figure(fig: Any, path: str | Path, dpi: int = 150) -> None:
-    """Save a matplotlib figure as PNG atomically, without a timestamp in its metadata."""
+    """Save a matplotlib figure as PNG atomically, without a timestamp in its metadata, drawn
+    so that noise-level changes of its data do not change its bytes (:func:`stable_drawing`)."""
+    stable_drawing(fig)
     with atomic_path(path) as tmp:
         fig.savefig(tmp, dpi=dpi, format="png", metadata={"Software": None})
 
