@@ -276,6 +276,7 @@ def test_refresh_copies_only_compared_files(trees, spec, tmp_path):
     assert names == ["figures/f.png", "reports/t.csv"]
     assert sorted(p.relative_to(dest).as_posix() for p in dest.rglob("*") if p.is_file()) \
         == names
+    assert "train_s" not in pd.read_csv(dest / "reports/t.csv").columns  # a timing
     again = verify.compare_trees(trees("ours"), verify.DirTree(dest, ["reports", "figures"]),
                                  spec)
     assert not any(r.failed for r in again)

@@ -401,6 +401,8 @@ def refresh(ours: Tree, dest: Path, spec: Spec) -> list[str]:
     ``dest`` (same relative names), after removing what ``dest`` held; returns the names.
 
     This is how reference outputs (the smoke references of ``make test``) are refreshed.
+    Timing columns are left out of the copied tables, so a refresh does not rewrite a
+    reference only because a timing moved.
     """
     names = [n for n in ours.names() if not spec.is_ignored(n) and not spec.is_timing_file(n)]
     if dest.exists():
@@ -410,7 +412,13 @@ def refresh(ours: Tree, dest: Path, spec: Spec) -> list[str]:
     for name in names:
         target = dest / name
         target.parent.mkdir(parents=True, exist_ok=True)
-        target.write_bytes(ours.read(name))
+        data = ours.read(name)
+        if name.endswith(".csv"):
+            frame = _read_csv(data)
+            frame = frame.drop(columns=[c for c in frame.columns
+                                        if spec.timing_columns.search(str(c))])
+            data = frame.to_csv(index=False, lineterminator="\n").encode()
+        target.write_bytes(data)
     return names
 
 
