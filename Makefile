@@ -39,8 +39,7 @@ reproduce: $(STAMP)
 REV     ?= HEAD
 TOLERANCES := workflow/data/tolerances.yaml
 verify: $(STAMP)
-	$(BIN)/python -m cablefk.report.verify --spec $(TOLERANCES) --rev $(REV) \
-		$(if $(AGAINST),--against $(AGAINST)) $(if $(ONLY),--only $(ONLY))
+	$(BIN)/python -m cablefk.report.verify --spec $(TOLERANCES) --rev $(REV)$(if $(AGAINST), --against $(AGAINST))$(if $(ONLY), --only $(ONLY))
 
 # Refresh the smoke references that `make test` compares the smoke run's tables with
 # (tests/data/smoke_reference/reports/): run after a change that is meant to move a number,
