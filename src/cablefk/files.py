@@ -10,11 +10,12 @@ import json
 import os
 import tempfile
 import textwrap
-from collections.abc import Iterator
+from collections.abc import Iterable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pandas as pd
 
 
@@ -33,8 +34,74 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
             os.remove(tmp)
 
 
+#: Significant digits of every float a table is written with (CSV and Markdown). With 7 digits
+#: a float-order difference of 1e-13 relative (another CPU) changes a written digit about once
+#: in a million values, and the written value is still 200 times finer than the relative
+#: tolerance ``make verify`` allows (1e-5, workflow/data/tolerances.yaml).
+SIGNIFICANT_DIGITS = 7
+
+#: Finest step written per unit, read off a column's name (:func:`column_unit`) or, in a long
+#: table, the row's ``unit`` column. Values that are zero up to solver noise (the height gap
+#: of two tied minima, 1e-11 mm; a tension error of 1e-6 N) are written as 0 instead of as
+#: noise. Each step is 100 times finer than the unit's tolerance in
+#: workflow/data/tolerances.yaml, except ``steps``: an iteration count (a mean of counts) is
+#: written in whole steps. ``rel``: a ratio to a reference value (``mae_rel_paper``); ``-``:
+#: a dimensionless residual; ``n``: newton.
+UNIT_RESOLUTION: dict[str, float] = {
+    "mm": 1e-6, "m": 1e-9, "um": 1e-3, "deg": 1e-6, "rad": 1e-8, "pct": 1e-6, "%": 1e-6,
+    "n": 1e-5, "rel": 1e-7, "-": 1e-9, "steps": 1.0}
+
+
+def column_unit(column: str, units: Iterable[str]) -> str | None:
+    """The unit a column's name states: its last ``_``-separated word that is one of ``units``,
+    never its first (``max_error_mm`` -> mm, ``tension_max_pct_of_weight`` -> pct,
+    ``position_mae_rel_paper`` -> rel, ``n_taut`` -> None)."""
+    known = {u.lower() for u in units}
+    for word in reversed(str(column).lower().split("_")[1:]):
+        if word in known:
+            return word
+    return None
+
+
+def stable_float(value: float, resolution: float | None = None) -> float:
+    """``value`` rounded to ``resolution`` (if given) and to :data:`SIGNIFICANT_DIGITS`.
+
+    The result's shortest ``repr`` (what pandas writes) has at most that many digits, so the
+    written text is the same wherever the last bits of ``value`` came out differently. -0.0
+    becomes 0.0; NaN and infinities pass through.
+    """
+    if not np.isfinite(value):
+        return float(value)
+    if resolution:
+        value = round(value / resolution) * resolution
+    value = float(f"{value:.{SIGNIFICANT_DIGITS}g}")
+    return value if value != 0 else 0.0
+
+
+def _resolution(unit: Any) -> float | None:
+    return UNIT_RESOLUTION.get(str(unit).lower()) if isinstance(unit, str) else None
+
+
+def stable_frame(df: pd.DataFrame) -> pd.DataFrame:
+    """A copy of ``df`` with every float column rounded by :func:`stable_float` at its unit."""
+    out = df.copy()
+    units = df["unit"] if "unit" in df.columns else pd.Series([None] * len(df), index=df.index)
+    for col in df.columns:
+        if not pd.api.types.is_float_dtype(df[col]):
+            continue
+        named = _resolution(column_unit(col, UNIT_RESOLUTION))
+        out[col] = [stable_float(v, named if named is not None else _resolution(u))
+                    for v, u in zip(df[col], units, strict=True)]
+    return out
+
+
 def markdown_table(df: pd.DataFrame, floatfmt: str = ".4g") -> str:
-    """A GitHub Markdown table of ``df`` (no index), numbers formatted with ``floatfmt``."""
+    """A GitHub Markdown table of ``df`` (no index), numbers formatted with ``floatfmt``.
+
+    Floats are first rounded as in the CSV (:func:`stable_frame`), so both twins show the
+    same number.
+    """
+    df = stable_frame(df)
 
     def fmt(value: Any) -> str:
         if isinstance(value, float):
@@ -59,12 +126,18 @@ def write_table(df: pd.DataFrame, csv_path: str | Path, title: str = "", notes: 
     """
     csv_path = Path(csv_path)
     md_path = Path(md_path) if md_path is not None else csv_path.with_suffix(".md")
-    with atomic_path(csv_path) as tmp:
-        df.to_csv(tmp, index=False, lineterminator="\n")
+    write_csv(df, csv_path)
     parts = [f"# {title}\n" if title else "", markdown_table(df, floatfmt)]
     if notes:
         parts.append("\n" + textwrap.dedent(notes).strip() + "\n")
     write_text("\n".join(p for p in parts if p), md_path)
+
+
+def write_csv(df: pd.DataFrame, path: str | Path) -> None:
+    """Write ``df`` as CSV (no index) atomically, floats at a stated precision
+    (:func:`stable_frame`), so a rebuild elsewhere writes the same bytes."""
+    with atomic_path(path) as tmp:
+        stable_frame(df).to_csv(tmp, index=False, lineterminator="\n")
 
 
 def write_text(text: str, path: str | Path) -> None:
@@ -78,8 +151,61 @@ def write_json(obj: Any, path: str | Path) -> None:
     write_text(json.dumps(obj, indent=1, sort_keys=True) + "\n", path)
 
 
+def _round_out(low: float, high: float) -> tuple[float, float]:
+    """``(low, high)`` widened to multiples of a thousandth of the span's decade."""
+    span = high - low
+    if not (np.isfinite(span) and span > 0):
+        return low, high
+    step = 10.0 ** (np.floor(np.log10(span)) - 3)
+    return float(np.floor(low / step) * step), float(np.ceil(high / step) * step)
+
+
+def _round_grid(values: Any) -> Any:
+    """``values`` rounded to 1e-9 of their largest magnitude (non-numbers unchanged)."""
+    try:
+        data = np.asarray(values, dtype=float)
+    except (TypeError, ValueError):
+        return values
+    finite = np.abs(data[np.isfinite(data)])
+    if not finite.size or finite.max() == 0:
+        return values
+    step = 10.0 ** (np.floor(np.log10(finite.max())) - 9)
+    return np.round(data / step) * step
+
+
+def _round_line(line: Any) -> None:
+    if hasattr(line, "get_data_3d"):
+        line.set_data_3d(*(_round_grid(v) for v in line.get_data_3d()))
+    else:
+        line.set_data(_round_grid(line.get_xdata()), _round_grid(line.get_ydata()))
+
+
+def stable_drawing(fig) -> None:
+    """Make ``fig`` draw the same pixels under noise-level data changes: 3-D axis limits
+    rounded outward (by at most 0.1 % of their span), line vertices rounded.
+
+    A 3-D axes projects everything from its autoscaled data limits, so floating-point noise
+    in the data (1e-13 relative, another CPU) moves the whole projection; rounded limits are
+    the same for noise-level changes.
+
+    Every line's vertices are also rounded to 1e-9 of their magnitude: where a path holds
+    still (the EE at rest at the end of a run), noise-level steps between its vertices
+    otherwise turn the line's end cap and dash pattern at random.
+    """
+    for ax in fig.axes:
+        for line in ax.get_lines():
+            _round_line(line)
+        if getattr(ax, "name", "") != "3d":
+            continue
+        for get, put in ((ax.get_xlim3d, ax.set_xlim3d), (ax.get_ylim3d, ax.set_ylim3d),
+                         (ax.get_zlim3d, ax.set_zlim3d)):
+            put(*_round_out(*get()))
+
+
 def save_figure(fig: Any, path: str | Path, dpi: int = 150) -> None:
-    """Save a matplotlib figure as PNG atomically, without a timestamp in its metadata."""
+    """Save a matplotlib figure as PNG atomically, without a timestamp in its metadata, drawn
+    so that noise-level changes of its data do not change its bytes (:func:`stable_drawing`)."""
+    stable_drawing(fig)
     with atomic_path(path) as tmp:
         fig.savefig(tmp, dpi=dpi, format="png", metadata={"Software": None})
 
