@@ -91,7 +91,10 @@ lolimot:                # LoLiMoT FK models (cablefk.learn.lolimot, cablefk.lear
   min_samples_leaf: null  # fewest training samples in a new rectangle, count; null = inputs + 1
   ridge: 1.0e-10        # Tikhonov factor on local slopes, relative to the LLM's validity weight, dimensionless
   validation_fraction: 0.2  # share of the training split held out for neuron selection, dimensionless
-  max_neurons: 30       # neurons grown per output before choosing by validation error, count
+  max_neurons: 400      # search cap per output, count: the stopping rule ends growth first (reports/nn_errors.md says if the cap binds)
+  stop_window: 10       # stopping rule: look-back window, neurons (count)
+  stop_min_rel_gain: 0.01  # stopping rule: stop once the last stop_window neurons lowered the best held-out RMSE by at most this, fraction
+  query_neuron_budget: 300  # most neurons of the six outputs of a selected model, count: keeps one FK query <= 5 us (reports/performance.md)
   paper_neurons:        # neurons per output of the paper-faithful model, count (Sec. 3: x, y, z 10, gamma 6)
     x: 10
     y: 10
@@ -100,7 +103,7 @@ lolimot:                # LoLiMoT FK models (cablefk.learn.lolimot, cablefk.lear
     beta: 10            # not stated in the paper: assumed like the positions
     gamma: 6
   improved_features: trilateration+lengths  # inputs of the improved model: lengths | trilateration | trilateration+lengths
-  improved_max_neurons: 30  # neurons grown per output of the improved model, count (goal: <= 30)
+  improved_max_neurons: 400  # search cap per output of the improved model, count
   improved_k_sigma: [0.2, 0.25, 0.333, 0.4]  # k_sigma values tried per output of the improved model (held-out choice), dimensionless
 
 baselines:              # models the paper dismissed, on the same split (reports/baselines.csv)

@@ -5,10 +5,13 @@ lolimot:                # tiny LoLiMoT models for the smoke run
   min_samples_leaf: null  # count; null = inputs + 1
   ridge: 1.0e-10        # dimensionless
   validation_fraction: 0.2  # dimensionless
-  max_neurons: 4        # count
+  max_neurons: 6        # count
+  stop_window: 2        # count
+  stop_min_rel_gain: 0.01  # fraction
+  query_neuron_budget: 30  # count
   paper_neurons: {x: 3, y: 3, z: 3, alpha: 3, beta: 3, gamma: 2}  # count
   improved_features: trilateration+lengths  # lengths | trilateration | trilateration+lengths
-  improved_max_neurons: 4  # count
+  improved_max_neurons: 6  # count
   improved_k_sigma: [0.25, 0.4]  # dimensionless
 baselines:              # tiny baselines for the smoke run
   mlp_hidden: [[8]]     # neurons per layer

@@ -155,12 +155,18 @@ def test_selection_by_validation_uses_the_held_out_minimum():
 def test_train_models_makes_the_three_models():
     robot, L, pose = synthetic_dataset(1200)
     settings_ = {"k_sigma": 0.4, "min_samples_leaf": None, "ridge": 1e-10,
-                 "validation_fraction": 0.2, "max_neurons": 5,
+                 "validation_fraction": 0.2, "max_neurons": 5, "stop_window": 2,
+                 "stop_min_rel_gain": 0.01, "query_neuron_budget": 20,
                  "paper_neurons": dict(zip(OUTPUTS, [3, 3, 3, 2, 2, 1], strict=True)),
                  "improved_features": "trilateration", "improved_max_neurons": 5}
     out = train_models(L, pose, robot, settings_, np.random.default_rng(0))
     assert out["paper"].neurons == settings_["paper_neurons"]
     assert all(n <= 5 for n in out["validation"].neurons.values())
+    for name in ("validation", "improved"):
+        assert sum(out[name].neurons.values()) <= 20  # the query budget
+        rec = out["selection"][name]
+        assert [rec[o]["chosen"] for o in OUTPUTS] == list(out[name].neurons.values())
+        assert all(rec[o]["chosen"] <= rec[o]["rule"] <= rec[o]["grown"] <= 5 for o in OUTPUTS)
     assert out["improved"].features == "trilateration"
     assert out["controller"] in ("validation", "improved")
     assert out["n_fit"] + out["n_val"] == len(L)

@@ -24,6 +24,7 @@ from cablefk.files import write_json
 from cablefk.learn import features as _features
 from cablefk.learn import kernel as _kernel
 from cablefk.learn.lolimot import FusedLoLiMoT, LoLiMoTRegressor
+from cablefk.learn.selection import StoppingRule, paper_rule_count, trim_to_budget
 from cablefk.model.robot import Robot, check_lengths
 
 FloatArray = NDArray[np.float64]
@@ -131,11 +132,13 @@ class FKModel:
         return arr
 
     def fit(self, L: ArrayLike, poses: ArrayLike, L_val: ArrayLike | None = None,
-            poses_val: ArrayLike | None = None) -> FKModel:
+            poses_val: ArrayLike | None = None, rule: StoppingRule | None = None) -> FKModel:
         """Fit one LoLiMoT per output on lengths ``L`` (m, n) and poses (m, 6).
 
         With ``L_val``, ``poses_val`` each regressor's history holds the validation RMSE
-        after every neuron (see :meth:`select_by_validation`).
+        after every neuron (see :meth:`select_by_validation`); with ``rule`` too, each
+        output grows only until the rule says its held-out RMSE stopped falling (at most
+        ``n_neurons``; see :func:`select_by_rule`).
         """
         L = self._lengths(L, "L")
         if L.ndim != 2:
@@ -154,7 +157,8 @@ class FKModel:
         params = {k: v for k, v in self.regressor_params.items() if k != "k_sigma"}
         for j, count in enumerate(self.n_neurons):
             reg = LoLiMoTRegressor(n_neurons=count, k_sigma=self._k_sigma[j], **params)
-            reg.fit(F, poses[:, j], *(() if Fv is None else (Fv, pv[:, j])))
+            reg.fit(F, poses[:, j], *(() if Fv is None else (Fv, pv[:, j])),
+                    stop=None if rule is None else rule.done)
             models.append(reg)
         self._set_models(models)
         return self
@@ -305,16 +309,53 @@ def error_stats(pred: ArrayLike, true: ArrayLike) -> list[dict[str, Any]]:
 
 
 # ------------------------------------------------------------------------- training
+def select_by_rule(full: FKModel, rule: StoppingRule, budget: int | None, label: str
+                   ) -> tuple[FKModel, dict[str, dict[str, Any]]]:
+    """The rule's count per output of a model grown with validation data, trimmed to a
+    total of ``budget`` neurons (:func:`cablefk.learn.selection.trim_to_budget`).
+
+    Returns the truncated model and, per output, a record: ``grown`` (neurons grown),
+    ``cap`` (the search cap), ``stop_reason``, ``cap_binds`` (growth reached the cap before
+    the rule stopped it), ``rule`` (the rule's count), ``paper_rule`` (what the paper's
+    "lowest and closest" rule picks on the same curves), ``chosen`` (after the budget) and
+    the held-out RMSE ``val_rmse_rule`` / ``val_rmse_chosen`` (m or rad).
+    """
+    full._check_fitted()
+    curves = [m.history_["val_rmse"] for m in full.models]
+    rule_counts = [rule.choice(c) for c in curves]
+    chosen = trim_to_budget(curves, rule_counts, budget)
+    records = {}
+    for o, m, r, c in zip(OUTPUTS, full.models, rule_counts, chosen, strict=True):
+        records[o] = {"grown": int(m.n_neurons_), "cap": int(m.n_neurons),
+                      "stop_reason": m.stop_reason_, "cap_binds": m.stop_reason_ == "cap",
+                      "rule": int(r), "paper_rule": paper_rule_count(m.history_["train_rmse"],
+                                                                     m.history_["val_rmse"]),
+                      "chosen": int(c), "val_rmse_rule": float(m.history_["val_rmse"][r - 1]),
+                      "val_rmse_chosen": float(m.history_["val_rmse"][c - 1])}
+    return full.select(chosen, label=label), records
+
+
+def _split_extra(extra, fit_rows, val_rows, fraction, rng):
+    """Training and held-out arrays with the off-manifold ``extra`` samples split in."""
+    La, Pa = (np.asarray(a, dtype=float) for a in extra)
+    fa, va = validation_split(len(La), fraction, rng)
+    return ((np.vstack([fit_rows[0], La[fa]]), np.vstack([fit_rows[1], Pa[fa]])),
+            (np.vstack([val_rows[0], La[va]]), np.vstack([val_rows[1], Pa[va]])), len(La))
+
+
 def train_models(L: ArrayLike, poses: ArrayLike, robot: Robot, settings: Mapping[str, Any],
                  rng: np.random.Generator,
                  extra: tuple[ArrayLike, ArrayLike] | None = None) -> dict[str, Any]:
     """Fit the three FK models of the paper replication on one training split.
 
     - ``paper``: raw lengths, the paper's neuron counts, fitted on the whole split.
-    - ``validation``: raw lengths grown to ``max_neurons`` on the split minus a held-out
-      ``validation_fraction``; each output truncated where the held-out RMSE is lowest.
-    - ``improved``: the same selection on the ``improved_features`` inputs, with each
-      output's ``k_sigma`` also chosen on the held-out part from ``improved_k_sigma``.
+    - ``validation``: raw lengths, grown on the split minus a held-out
+      ``validation_fraction`` until the stopping rule (``stop_window``,
+      ``stop_min_rel_gain``) says the held-out RMSE stopped falling (``max_neurons`` at
+      most); each output keeps the rule's count, the total trimmed to
+      ``query_neuron_budget``.
+    - ``improved``: the same on the ``improved_features`` inputs, with each output's
+      ``k_sigma`` also chosen on the held-out part from ``improved_k_sigma``.
 
     Args:
         L, poses: ``(m, n)`` lengths (m) and ``(m, 6)`` poses (m, rad) of the training split.
@@ -327,9 +368,10 @@ def train_models(L: ArrayLike, poses: ArrayLike, robot: Robot, settings: Mapping
 
     Returns:
         dict with the models (``paper``, ``validation``, ``validation_full``, ``improved``,
-        ``improved_full``), ``controller`` (the name of the selected model with the lower
-        position RMSE on the held-out part of ``L``: the controller feeds back positions),
-        ``seconds`` (fit wall times, s) and ``n_fit`` / ``n_val`` / ``n_extra`` counts.
+        ``improved_full``), ``selection`` (per selected model and output, the record of
+        :func:`select_by_rule`), ``controller`` (the name of the selected model with the
+        lower position RMSE on the held-out part of ``L``: the controller feeds back
+        positions), ``seconds`` (fit wall times, s) and ``n_fit`` / ``n_val`` / ``n_extra``.
     """
     import time
 
@@ -338,42 +380,44 @@ def train_models(L: ArrayLike, poses: ArrayLike, robot: Robot, settings: Mapping
     common = {"k_sigma": float(settings["k_sigma"]),
               "min_samples_leaf": settings.get("min_samples_leaf"),
               "ridge": float(settings.get("ridge", 1e-10))}
-    fit_idx, val_idx = validation_split(len(L), float(settings["validation_fraction"]), rng)
-    out: dict[str, Any] = {"seconds": {}, "n_fit": int(len(fit_idx)), "n_val": int(len(val_idx))}
+    rule = StoppingRule.from_config(settings)
+    budget = settings.get("query_neuron_budget")
+    fraction = float(settings["validation_fraction"])
+    fit_idx, val_idx = validation_split(len(L), fraction, rng)
+    out: dict[str, Any] = {"seconds": {}, "n_fit": int(len(fit_idx)), "n_val": int(len(val_idx)),
+                           "selection": {}}
     counts = [int(settings["paper_neurons"][o]) for o in OUTPUTS]
     t0 = time.perf_counter()
     out["paper"] = FKModel(counts, "lengths", robot, label="paper", **common).fit(L, poses)
     out["seconds"]["paper"] = time.perf_counter() - t0
-    Lf, Pf, Lv, Pv = L[fit_idx], poses[fit_idx], L[val_idx], poses[val_idx]
+    fit_rows, val_rows = (L[fit_idx], poses[fit_idx]), (L[val_idx], poses[val_idx])
     t0 = time.perf_counter()
     full = FKModel(int(settings["max_neurons"]), "lengths", robot, label="validation_full",
-                   **common).fit(Lf, Pf, Lv, Pv)
+                   **common).fit(*fit_rows, *val_rows, rule=rule)
     out["seconds"]["validation"] = time.perf_counter() - t0
     out["validation_full"] = full
-    out["validation"] = full.select_by_validation(label="validation")
+    out["validation"], out["selection"]["validation"] = select_by_rule(full, rule, budget,
+                                                                       "validation")
     out["n_extra"] = 0
+    fit_i, val_i = fit_rows, val_rows
     if extra is not None:
-        La, Pa = (np.asarray(a, dtype=float) for a in extra)
-        fa, va = validation_split(len(La), float(settings["validation_fraction"]), rng)
-        Lf, Pf = np.vstack([Lf, La[fa]]), np.vstack([Pf, Pa[fa]])
-        Lv_i, Pv_i = np.vstack([Lv, La[va]]), np.vstack([Pv, Pa[va]])
-        out["n_extra"] = int(len(La))
-    else:
-        Lv_i, Pv_i = Lv, Pv
-    # Improved: per output, the (k_sigma, neuron count) with the lowest held-out RMSE.
+        fit_i, val_i, out["n_extra"] = _split_extra(extra, fit_rows, val_rows, fraction, rng)
+    # Improved: per output, the k_sigma whose grown curve reaches the lowest held-out RMSE.
     grid = [float(k) for k in settings.get("improved_k_sigma", [settings["k_sigma"]])]
     fits = []
     for k in grid:
         t0 = time.perf_counter()
         fits.append(FKModel(int(settings["improved_max_neurons"]), settings["improved_features"],
                             robot, label="improved_full", **{**common, "k_sigma": k}
-                            ).fit(Lf, Pf, Lv_i, Pv_i))
+                            ).fit(*fit_i, *val_i, rule=rule))
         out["seconds"][f"improved_k{k:g}"] = time.perf_counter() - t0
     best = [min(fits, key=lambda f, j=j: np.nanmin(f.models[j].history_["val_rmse"]))
             for j in range(6)]
     out["improved_full"] = FKModel.combine(best, label="improved_full")
-    out["improved"] = out["improved_full"].select_by_validation(label="improved")
+    out["improved"], out["selection"]["improved"] = select_by_rule(
+        out["improved_full"], rule, budget, "improved")
     # Both compared on the same held-out samples of L (Euclidean position RMSE, m).
+    Lv, Pv = val_rows
     pos_rmse = {name: float(np.sqrt(np.mean(np.sum(
         (out[name].predict(Lv)[:, :3] - Pv[:, :3]) ** 2, axis=1))))
         for name in ("validation", "improved")}

@@ -30,7 +30,8 @@ from __future__ import annotations
 
 import json
 import math
-from collections.abc import Iterator, Sequence
+import time
+from collections.abc import Callable, Iterator, Sequence
 from numbers import Integral, Real
 from pathlib import Path
 from typing import Any
@@ -39,6 +40,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from sklearn.base import BaseEstimator, RegressorMixin
 from sklearn.utils.validation import check_is_fitted, validate_data
+from threadpoolctl import threadpool_limits
 
 from cablefk.learn import kernel as _kernel
 
@@ -85,6 +87,9 @@ class LoLiMoTRegressor(RegressorMixin, BaseEstimator):
         history_: dict of lists over the growth, one entry per neuron count:
             ``neurons``, ``train_rmse`` and ``val_rmse`` (NaN without validation data),
             in the units of ``y``.
+        stop_reason_: why growth ended: ``"rule"`` (the ``stop`` callable of :meth:`fit`),
+            ``"cap"`` (``n_neurons`` reached), ``"no split"`` (no admissible split left) or
+            ``"truncated"`` (a :meth:`truncated` copy).
     """
 
     def __init__(self, n_neurons: int = 10, k_sigma: float = 0.4,
@@ -112,12 +117,16 @@ class LoLiMoTRegressor(RegressorMixin, BaseEstimator):
             raise ValueError(f"ridge: expected a number >= 0, got {self.ridge!r}")
 
     def fit(self, X: ArrayLike, y: ArrayLike, X_val: ArrayLike | None = None,
-            y_val: ArrayLike | None = None) -> LoLiMoTRegressor:
+            y_val: ArrayLike | None = None,
+            stop: Callable[[list[float]], bool] | None = None) -> LoLiMoTRegressor:
         """Grow the tree on ``X`` (N, p), ``y`` (N,) up to ``n_neurons`` neurons.
 
-        ``X_val``, ``y_val`` (optional, never used for growth) give the validation error
-        after every added neuron in ``history_["val_rmse"]``, so choosing the neuron
-        count needs one fit (then :meth:`truncated`).
+        ``X_val``, ``y_val`` (optional, never used to fit a neuron) give the validation
+        error after every added neuron in ``history_["val_rmse"]``, so choosing the neuron
+        count needs one fit (then :meth:`truncated`). ``stop`` (needs validation data, e.g.
+        :meth:`cablefk.learn.selection.StoppingRule.done`) is called with that list after
+        every neuron; growth ends when it returns True. ``stop_reason_`` says why growth
+        ended: ``"rule"`` (``stop``), ``"cap"`` (``n_neurons`` reached) or ``"no split"``.
         """
         self._check_params()
         X, y = validate_data(self, X, y, y_numeric=True, dtype=np.float64)
@@ -128,6 +137,8 @@ class LoLiMoTRegressor(RegressorMixin, BaseEstimator):
             Xv, yv = validate_data(self, X_val, y_val, y_numeric=True, dtype=np.float64,
                                    reset=False)
             val = (Xv, yv)
+        if stop is not None and val is None:
+            raise ValueError("stop: a stopping rule needs validation data (X_val, y_val)")
         lo, hi = X.min(axis=0), X.max(axis=0)
         extent = hi - lo
         self.input_offset_ = lo
@@ -137,7 +148,13 @@ class LoLiMoTRegressor(RegressorMixin, BaseEstimator):
                          int(min_leaf), float(self.ridge))
         if val is not None:
             grower.add_validation(self._normalise(val[0]), val[1])
-        grower.grow(int(self.n_neurons))
+        t0 = time.perf_counter()
+        # Growth makes many small BLAS calls ((N, p + 1) products): threads only add
+        # contention there (measured ~8x slower on a shared 2-core machine), so one thread.
+        with threadpool_limits(limits=1, user_api="blas"):
+            self.stop_reason_ = grower.grow(int(self.n_neurons), stop)
+        # Wall time to reach each count (s), in memory only: never saved (bytes must repeat).
+        self.growth_seconds_ = [t - t0 for t in grower.clock]
         self.node_lo_ = np.array(grower.lo)
         self.node_hi_ = np.array(grower.hi)
         self.node_coef_ = np.array(grower.coef)
@@ -202,6 +219,7 @@ class LoLiMoTRegressor(RegressorMixin, BaseEstimator):
         new.splits_ = self.splits_[:n_neurons - 1].copy()
         new.n_neurons_ = int(n_neurons)
         new.history_ = {k: list(v[:n_neurons]) for k, v in self.history_.items()}
+        new.stop_reason_ = self.stop_reason_ if n_neurons == self.n_neurons_ else "truncated"
         new._fused = FusedLoLiMoT([new])
         return new
 
@@ -245,6 +263,7 @@ class LoLiMoTRegressor(RegressorMixin, BaseEstimator):
             "node_hi": self.node_hi_.tolist(),
             "node_coef": self.node_coef_.tolist(),
             "splits": self.splits_.tolist(),
+            "stop_reason": self.stop_reason_,
             # NaN (no validation data) is stored as null: strict JSON has no NaN.
             "history": {k: [None if v != v else v for v in vals]
                         for k, vals in self.history_.items()},
@@ -265,6 +284,7 @@ class LoLiMoTRegressor(RegressorMixin, BaseEstimator):
         model.node_coef_ = np.array(data["node_coef"], dtype=float).reshape(-1, p + 1)
         model.splits_ = np.array(data["splits"], dtype=np.int64).reshape(-1, 2)
         model.n_neurons_ = len(model.splits_) + 1
+        model.stop_reason_ = str(data.get("stop_reason", "cap"))  # older files: grown to cap
         if model.node_lo_.shape[0] != 2 * model.n_neurons_ - 1:
             raise ValueError("data: node count does not match the split count")
         hist = data["history"]
@@ -305,6 +325,7 @@ class _Grower:
         self.val: tuple[FloatArray, FloatArray] | None = None
         self.train_rmse: list[float] = []
         self.val_rmse: list[float] = []
+        self.clock: list[float] = []  # perf_counter after each neuron, s
 
     def add_validation(self, Uv: FloatArray, yv: FloatArray) -> None:
         self.val = (Uv, yv)
@@ -338,20 +359,27 @@ class _Grower:
         centre = 0.5 * (lo + hi)
         return Ue[:, 1:] @ coef[1:] + (coef[0] - coef[1:] @ centre)
 
-    def grow(self, n_neurons: int) -> None:
+    def grow(self, n_neurons: int, stop: Callable[[list[float]], bool] | None = None) -> str:
+        """Split until ``n_neurons`` LLMs, ``stop(val_rmse)`` or no admissible split.
+
+        Returns why growth ended: ``"cap"``, ``"rule"`` or ``"no split"``. The normalising
+        sum ``den`` and the numerator ``num`` are updated per split (only the parent and
+        its two children change), so a neuron costs O(N) beyond its split trials.
+        """
         U, y = self.U, self.y
         self.coef.append(self._local_fit(np.ones(len(y)), self.lo[0], self.hi[0]))
         q = {0: self._q(U, self.lo[0], self.hi[0])}
         mu = {0: np.exp(-0.5 * q[0])}
         yh = {0: self._llm(self.Ue, self.coef[0], self.lo[0], self.hi[0])}
+        den, num = mu[0].copy(), mu[0] * yh[0]
         self._val_init()
-        self._record(mu, yh)
+        self._record(den, num)
         blocked: set[int] = set()
         while len(mu) < n_neurons:
-            den = sum(mu.values())
-            num = sum(mu[i] * yh[i] for i in mu)
-            err2 = (y - num / den) ** 2
-            loss = {i: float(np.sum(mu[i] / den * err2)) for i in mu if i not in blocked}
+            if stop is not None and stop(self.val_rmse):
+                return "rule"
+            w = (y - num / den) ** 2 / den  # loss I_i = mu_i . w (validity-weighted SSE)
+            loss = {i: float(mu[i] @ w) for i in mu if i not in blocked}
             best = None
             for leaf in sorted(loss, key=lambda i: (-loss[i], i)):
                 best = self._best_split(leaf, q[leaf], mu[leaf], yh[leaf], den, num)
@@ -359,21 +387,26 @@ class _Grower:
                     break
                 blocked.add(leaf)  # no admissible split: never try it again
             if best is None:
-                return
+                return "no split"
             leaf, dim, children = best
             s = len(self.splits)
             self.splits.append((leaf, dim))
+            den = den - mu[leaf]
+            num = num - mu[leaf] * yh[leaf]
             for j, (lo, hi, coef, qc, muc, yc, inside) in enumerate(children):
                 node = 2 * s + 1 + j
                 self.lo.append(lo)
                 self.hi.append(hi)
                 self.coef.append(coef)
                 q[node], mu[node], yh[node] = qc, muc, yc
+                den += muc
+                num += muc * yc
                 self.owner[inside] = node
             for d in (q, mu, yh):
                 del d[leaf]
             self._val_split(leaf, s)
-            self._record(mu, yh)
+            self._record(den, num)
+        return "rule" if stop is not None and stop(self.val_rmse) else "cap"
 
     def _best_split(self, leaf: int, q_p: FloatArray, mu_p: FloatArray, yh_p: FloatArray,
                     den: FloatArray, num: FloatArray):
@@ -409,18 +442,15 @@ class _Grower:
         return best
 
     # Bookkeeping of errors after each neuron.
-    def _record(self, mu: dict, yh: dict) -> None:
-        den = sum(mu.values())
-        num = sum(mu[i] * yh[i] for i in mu)
+    def _record(self, den: FloatArray, num: FloatArray) -> None:
+        self.clock.append(time.perf_counter())
         self.train_rmse.append(float(np.sqrt(np.mean((self.y - num / den) ** 2))))
         if self.val is None:
             self.val_rmse.append(float("nan"))
             return
         Uv, yv = self.val
-        den_v = sum(self.vmu.values())
-        num_v = sum(self.vmu[i] * self.vyh[i] for i in self.vmu)
         with np.errstate(invalid="ignore", divide="ignore"):
-            pred = np.where(den_v > _TINY, num_v / np.maximum(den_v, _TINY), np.nan)
+            pred = np.where(self.vden > _TINY, self.vnum / np.maximum(self.vden, _TINY), np.nan)
         bad = ~np.isfinite(pred)
         if bad.any():  # validation points far outside the box: shifted recomputation
             pred[bad] = self._shifted(Uv[bad])
@@ -434,15 +464,20 @@ class _Grower:
         self.vUe = Ue
         self.vmu = {0: np.exp(-0.5 * self._q(Uv, self.lo[0], self.hi[0]))}
         self.vyh = {0: self._llm(Ue, self.coef[0], self.lo[0], self.hi[0])}
+        self.vden, self.vnum = self.vmu[0].copy(), self.vmu[0] * self.vyh[0]
 
     def _val_split(self, leaf: int, s: int) -> None:
         if self.val is None:
             return
-        del self.vmu[leaf], self.vyh[leaf]
+        mu_p, yh_p = self.vmu.pop(leaf), self.vyh.pop(leaf)
+        self.vden = self.vden - mu_p
+        self.vnum = self.vnum - mu_p * yh_p
         for node in (2 * s + 1, 2 * s + 2):
             lo, hi = self.lo[node], self.hi[node]
             self.vmu[node] = np.exp(-0.5 * self._q(self.val[0], lo, hi))
             self.vyh[node] = self._llm(self.vUe, self.coef[node], lo, hi)
+            self.vden += self.vmu[node]
+            self.vnum += self.vmu[node] * self.vyh[node]
 
     def _shifted(self, Uv: FloatArray) -> FloatArray:
         leaves = list(self.vmu)
