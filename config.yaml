@@ -93,8 +93,8 @@ lolimot:                # LoLiMoT FK models (cablefk.learn.lolimot, cablefk.lear
   validation_fraction: 0.2  # share of the training split held out for neuron selection, dimensionless
   max_neurons: 400      # search cap per output, count: the stopping rule ends growth first (reports/nn_errors.md says if the cap binds)
   stop_window: 10       # stopping rule: look-back window, neurons (count)
-  stop_min_rel_gain: 0.01  # stopping rule: stop once the last stop_window neurons lowered the best held-out RMSE by at most this, fraction
-  query_neuron_budget: 300  # most neurons of the six outputs of a selected model, count: keeps one FK query <= 5 us (reports/performance.md)
+  stop_min_rel_gain: 0.02  # stopping rule: stop once the last stop_window neurons lowered the best held-out RMSE by at most this, fraction
+  query_neuron_budget: 600  # most neurons of the six outputs of a selected model, count: one FK query ~2.6 us at 600 on the 2-core machine (goal <= 5 us, reports/performance.md)
   paper_neurons:        # neurons per output of the paper-faithful model, count (Sec. 3: x, y, z 10, gamma 6)
     x: 10
     y: 10
@@ -104,16 +104,20 @@ lolimot:                # LoLiMoT FK models (cablefk.learn.lolimot, cablefk.lear
     gamma: 6
   improved_features: trilateration+lengths  # inputs of the improved model: lengths | trilateration | trilateration+lengths
   improved_max_neurons: 400  # search cap per output of the improved model, count
-  improved_k_sigma: [0.2, 0.25, 0.333, 0.4]  # k_sigma values tried per output of the improved model (held-out choice), dimensionless
+  improved_k_sigma: [0.333]  # k_sigma values tried per output of the improved model (held-out choice; each value costs a full growth), dimensionless
 
-baselines:              # models the paper dismissed, on the same split (reports/baselines.csv)
-  mlp_hidden: [[32, 32], [64, 64], [128, 128]]  # MLPRegressor hidden layer sizes tried, neurons per layer
-  mlp_alpha: [1.0e-6, 1.0e-4]   # L2 penalties tried, dimensionless (standardised inputs and outputs)
-  mlp_max_iter: 400     # Adam epochs at most (early stopping on a 10 % split), count
+baselines:              # models the paper dismissed, on the same split (reports/baselines.csv); budgets bounded so the tuning costs about what LoLiMoT's training does
+  mlp_hidden: [[64, 64], [128, 128]]  # MLPRegressor hidden layer sizes tried, neurons per layer
+  mlp_alpha: [1.0e-6]   # L2 penalties tried, dimensionless (standardised inputs and outputs)
+  mlp_max_iter: 150     # Adam epochs at most per setting (early stopping on a 10 % split), count
   rbf_subset: 4000      # training samples used by the RBF kernel ridge model, count
-  rbf_gamma: [1.0, 3.0, 10.0, 30.0]  # RBF kernel widths tried, 1/(unit variance of standardised inputs)
-  rbf_alpha: [1.0e-8, 1.0e-6, 1.0e-4]  # kernel ridge penalties tried, dimensionless
+  rbf_gamma: [1.0, 3.0, 10.0]  # RBF kernel widths tried, 1/(unit variance of standardised inputs)
+  rbf_alpha: [1.0e-6, 1.0e-4]  # kernel ridge penalties tried, dimensionless
   eq5_samples: 40       # test samples solved by eq. 5 multi-start (the exact reference), count
+
+learning_curves:        # ours: FK test error and training cost against training-set size (reports/learning_curves.md)
+  sizes: [2000, 5000, 10000, 20000, 35000, 48000]  # training-set sizes, count (at most train + spare kept samples)
+  outputs: [x, z, alpha]  # outputs fitted per size (a horizontal, the vertical and a tilt: keeps the rule cheap), names
 
 offmanifold:            # FK model on lengths off the zero-angle IK manifold (what a controller commands)
   test_samples: 2000    # perturbed test samples settled with MuJoCo, count

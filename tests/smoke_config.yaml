@@ -21,6 +21,9 @@ baselines:              # tiny baselines for the smoke run
   rbf_gamma: [3.0]      # 1/(unit variance)
   rbf_alpha: [1.0e-6]   # dimensionless
   eq5_samples: 2        # count
+learning_curves:        # tiny learning curves for the smoke run
+  sizes: [50, 100]      # count
+  outputs: [x]          # names
 offmanifold:            # tiny off-manifold test for the smoke run
   test_samples: 10      # count
   length_noise_m: 0.002 # m

@@ -47,13 +47,14 @@ rule nn_errors:
     input:
         dataset="results/dataset.parquet",
         published=repo_path("reports/published.csv"),
+        summary="results/fk_training.json",
         **FK_MODELS,
     output:
         csv=report("reports/nn_errors.csv", caption="../report/nn_errors.rst", category="LoLiMoT"),
         md="reports/nn_errors.md",
     params:
         angle_limit_deg=config["angle_limit_deg"],
-        validation_fraction=config["lolimot"]["validation_fraction"],
+        lolimot=config["lolimot"],
     resources:
         mem_mb=2000,
     benchmark:
@@ -88,30 +89,26 @@ rule fig09_train_errors:
     output:
         report("figures/fig09_train_errors.png", caption="../report/fig09_train_errors.rst", category="LoLiMoT"),
     params:
+        split="train",
         angle_limit_deg=config["angle_limit_deg"],
     benchmark:
         bench("fig09_train_errors")
     log:
         log_path("fig09_train_errors"),
     script:
-        "../scripts/fig09_train_errors.py"
+        "../scripts/fig09_10_output_errors.py"
 
 
-rule fig10_test_errors:
-    input:
-        dataset="results/dataset.parquet",
-        paper="results/fk_model_paper.json",
-        improved="results/fk_models/improved.json",
+use rule fig09_train_errors as fig10_test_errors with:
     output:
         report("figures/fig10_test_errors.png", caption="../report/fig10_test_errors.rst", category="LoLiMoT"),
     params:
+        split="test",
         angle_limit_deg=config["angle_limit_deg"],
     benchmark:
         bench("fig10_test_errors")
     log:
         log_path("fig10_test_errors"),
-    script:
-        "../scripts/fig10_test_errors.py"
 
 
 rule fig11_rmse_vs_neurons:
@@ -139,10 +136,14 @@ rule baselines:
     input:
         dataset="results/dataset.parquet",
         timing="results/performance_train_fk.json",
+        summary="results/fk_training.json",
+        improved_full="results/fk_models/improved_full.json",
         **FK_MODELS,
     output:
         csv=report("reports/baselines.csv", caption="../report/baselines.rst", category="LoLiMoT"),
         md="reports/baselines.md",
+        timing_csv=report("reports/performance_baselines.csv", caption="../report/performance_baselines.rst", category="Performance"),
+        timing_md="reports/performance_baselines.md",
     params:
         robot=config["robot"],
         baselines=config["baselines"],
@@ -160,6 +161,32 @@ rule baselines:
         log_path("baselines"),
     script:
         "../scripts/baselines.py"
+
+
+rule learning_curves:
+    input:
+        dataset="results/dataset.parquet",
+    output:
+        csv=report("reports/learning_curves.csv", caption="../report/learning_curves.rst", category="LoLiMoT"),
+        md="reports/learning_curves.md",
+        timing_csv="reports/performance_learning_curves.csv",
+        timing_md="reports/performance_learning_curves.md",
+        figure=report("figures/ext_learning_curves.png", caption="../report/learning_curves.rst", category="LoLiMoT"),
+    params:
+        robot=config["robot"],
+        lolimot=config["lolimot"],
+        learning_curves=config["learning_curves"],
+        seed=config["seed"],
+        angle_limit_deg=config["angle_limit_deg"],
+    resources:
+        mem_mb=2000,
+        runtime=20,
+    benchmark:
+        bench("learning_curves")
+    log:
+        log_path("learning_curves"),
+    script:
+        "../scripts/learning_curves.py"
 
 
 rule offmanifold_samples:
@@ -252,6 +279,13 @@ ALL_TARGETS += [
     "figures/fig11_rmse_vs_neurons.png",
     "reports/baselines.csv",
     "reports/baselines.md",
+    "reports/performance_baselines.csv",
+    "reports/performance_baselines.md",
+    "reports/learning_curves.csv",
+    "reports/learning_curves.md",
+    "reports/performance_learning_curves.csv",
+    "reports/performance_learning_curves.md",
+    "figures/ext_learning_curves.png",
     "reports/offmanifold.csv",
     "reports/offmanifold.md",
     "reports/performance_lolimot.csv",

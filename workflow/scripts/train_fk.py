@@ -1,4 +1,4 @@
-"""Rule train_fk: the paper-faithful, validation-selected and improved FK models."""
+"""Rule train_fk: the paper-faithful, rule-selected and improved FK models."""
 
 import numpy as np
 import pandas as pd
@@ -11,10 +11,8 @@ from cablefk.model.robot import Robot
 #: Stage id of this rule's random draws (validation split), see docs/CONTRIBUTING.md.
 STAGE = 5
 
-sm = snakemake  # noqa: F821
 
-
-def main() -> None:
+def main(sm) -> None:
     robot = Robot.from_config(sm.params.robot)
     limit = sm.params.angle_limit_deg  # deg
     L, poses = dataset_arrays(pd.read_parquet(sm.input.dataset), "train", limit)
@@ -31,12 +29,17 @@ def main() -> None:
         "controller": out["controller"],
         "position_val_rmse_m": out["position_val_rmse"],
         "neurons": {name: out[name].neurons for name in ("paper", "validation", "improved")},
+        "selection": out["selection"],
+        "k_sigma": {name: [m.k_sigma for m in out[name].models]
+                    for name in ("validation", "improved")},
         "n_train": int(len(L)), "n_augment": out["n_extra"],
         "n_fit": out["n_fit"], "n_val": out["n_val"], "outputs": list(OUTPUTS),
     }, sm.output.summary)
     write_json({"fit_seconds": out["seconds"], "n_train": int(len(L)), "n_augment": out["n_extra"],
-                "max_neurons": int(sm.params.lolimot["max_neurons"])}, sm.output.timing)
+                "max_neurons": int(sm.params.lolimot["max_neurons"]),
+                "grown": {name: {o: r["grown"] for o, r in out["selection"][name].items()}
+                          for name in ("validation", "improved")}}, sm.output.timing)
 
 
-with rule_log(sm):
-    main()
+with rule_log(snakemake):  # noqa: F821
+    main(snakemake)  # noqa: F821

@@ -317,6 +317,11 @@ class _Grower:
         self.splittable = splittable
         self.k, self.min_leaf, self.ridge = k_sigma, min_leaf, ridge
         p = U.shape[1]
+        # A sample's own leaf has q <= p (0.5 / k)^2 (it lies in the rectangle), so its
+        # normaliser is >= exp(-p (0.5 / k)^2 / 2); where a leaf's q exceeds that bound plus
+        # (0.5 / k)^2 (a child's q can be that much below its parent's) plus 2 ln(1e14),
+        # the leaf's and its children's normalised validities are below 1e-14.
+        self.near_q = (p + 1) * (0.5 / k_sigma) ** 2 + 2.0 * math.log(1e14)
         self.lo: list[FloatArray] = [np.zeros(p)]
         self.hi: list[FloatArray] = [splittable.astype(float)]
         self.coef: list[FloatArray] = []
@@ -341,11 +346,16 @@ class _Grower:
         c, inv = self._centre_inv_sigma(lo, hi)
         return np.sum(((U - c) * inv) ** 2, axis=1)
 
-    def _local_fit(self, phi: FloatArray, lo: FloatArray, hi: FloatArray) -> FloatArray:
-        """Validity-weighted least squares of one LLM; returns ``[b, a]`` about the centre."""
-        wx = self.Ue * phi[:, None]
-        gram = wx.T @ self.Ue
-        rhs = wx.T @ self.y
+    def _local_fit(self, phi: FloatArray, lo: FloatArray, hi: FloatArray,
+                   rows: NDArray[np.int64] | None = None) -> FloatArray:
+        """Validity-weighted least squares of one LLM; returns ``[b, a]`` about the centre.
+
+        ``phi`` (N,) or, with ``rows``, (len(rows),): the weights of those samples only.
+        """
+        Ue, y = (self.Ue, self.y) if rows is None else (self.Ue[rows], self.y[rows])
+        wx = Ue * phi[:, None]
+        gram = wx.T @ Ue
+        rhs = wx.T @ y
         total = max(float(phi.sum()), 1e-300)
         gram[1:, 1:] += self.ridge * total * np.eye(gram.shape[0] - 1)
         try:
@@ -410,36 +420,58 @@ class _Grower:
 
     def _best_split(self, leaf: int, q_p: FloatArray, mu_p: FloatArray, yh_p: FloatArray,
                     den: FloatArray, num: FloatArray):
-        """Try halving ``leaf`` along every input; the best admissible split or None."""
+        """Try halving ``leaf`` along every input; the best admissible split or None.
+
+        Approximation: the trials see only the samples near the leaf, those with
+        ``q_p < near_q``; elsewhere the parent's and both children's normalised validities
+        are below ~1e-14 (see ``near_q`` in ``__init__``), so the local fits and the change
+        of the global squared error are those of all samples to that relative accuracy.
+        This makes a split cost O(samples near the leaf) instead of O(N).
+        """
         U, y = self.U, self.y
         lo, hi = self.lo[leaf], self.hi[leaf]
         c_p, inv_p = self._centre_inv_sigma(lo, hi)
         members = np.flatnonzero(self.owner == leaf)
-        den0, num0 = den - mu_p, num - mu_p * yh_p
+        near = np.flatnonzero(q_p < self.near_q)
+        Un, qn = U[near], q_p[near]
+        den0 = den[near] - mu_p[near]
+        num0 = num[near] - mu_p[near] * yh_p[near]
         best, best_sse = None, np.inf
         for dim in np.flatnonzero(self.splittable):
             mid = 0.5 * (lo[dim] + hi[dim])
             lower = U[members, dim] < mid
             if min(lower.sum(), (~lower).sum()) < self.min_leaf:
                 continue
-            q_rest = q_p - ((U[:, dim] - c_p[dim]) * inv_p[dim]) ** 2
+            q_rest = qn - ((Un[:, dim] - c_p[dim]) * inv_p[dim]) ** 2
             parts = []
             for lo_c, hi_c in ((lo, _with(hi, dim, mid)), (_with(lo, dim, mid), hi)):
                 c, inv = self._centre_inv_sigma(lo_c, hi_c)
-                qc = q_rest + ((U[:, dim] - c[dim]) * inv[dim]) ** 2
-                parts.append((lo_c, hi_c, qc, np.exp(-0.5 * qc)))
-            den1 = den0 + parts[0][3] + parts[1][3]
+                parts.append((lo_c, hi_c, np.exp(-0.5 * (q_rest + ((Un[:, dim] - c[dim])
+                                                                  * inv[dim]) ** 2))))
+            den1 = den0 + parts[0][2] + parts[1][2]
             num1 = num0.copy()
-            children = []
-            for (lo_c, hi_c, qc, muc), inside in zip(parts, (lower, ~lower), strict=True):
-                coef = self._local_fit(muc / den1, lo_c, hi_c)
-                yc = self._llm(self.Ue, coef, lo_c, hi_c)
-                num1 += muc * yc
-                children.append((lo_c, hi_c, coef, qc, muc, yc, members[inside]))
-            sse = float(np.sum((y - num1 / den1) ** 2))
+            coefs = []
+            for lo_c, hi_c, muc in parts:
+                coef = self._local_fit(muc / den1, lo_c, hi_c, near)
+                num1 += muc * self._llm(self.Ue[near], coef, lo_c, hi_c)
+                coefs.append(coef)
+            sse = float(np.sum((y[near] - num1 / den1) ** 2))  # the rest is common to all dims
             if sse < best_sse:
-                best, best_sse = (leaf, int(dim), children), sse
-        return best
+                best, best_sse = (int(dim), coefs, lower), sse
+        if best is None:
+            return None
+        dim, coefs, lower = best
+        mid = 0.5 * (lo[dim] + hi[dim])
+        q_rest = q_p - ((U[:, dim] - c_p[dim]) * inv_p[dim]) ** 2
+        children = []
+        halves = ((lo, _with(hi, dim, mid)), (_with(lo, dim, mid), hi))
+        for (lo_c, hi_c), coef, inside in zip(halves, coefs, (members[lower], members[~lower]),
+                                              strict=True):
+            c, inv = self._centre_inv_sigma(lo_c, hi_c)
+            qc = q_rest + ((U[:, dim] - c[dim]) * inv[dim]) ** 2
+            children.append((lo_c, hi_c, coef, qc, np.exp(-0.5 * qc),
+                             self._llm(self.Ue, coef, lo_c, hi_c), inside))
+        return leaf, dim, children
 
     # Bookkeeping of errors after each neuron.
     def _record(self, den: FloatArray, num: FloatArray) -> None:

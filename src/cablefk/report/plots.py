@@ -170,3 +170,46 @@ def output_error_figure(errors, split: str, outputs, display, colours=("0.55", "
     fig.suptitle(f"FK model error on the {split} samples (predicted - settled)", fontsize=9)
     fig.tight_layout()
     return fig
+
+
+def learning_curve_figure(table, growth):
+    """Our learning-curve figure: test MAE and fit time against training-set size, and fit
+    time against neurons.
+
+    Args:
+        table: rows of :func:`cablefk.learn.curves.learning_curves` (``recipe``, ``n_train``,
+            ``output``, ``test_mae``, ``unit``, ``fit_s``).
+        growth: its growth rows (``output``, ``neurons``, ``seconds``).
+
+    Returns:
+        The figure (one MAE panel per unit, a fit-time panel and a growth panel).
+    """
+    units = list(dict.fromkeys(table["unit"]))
+    fig, axes = figure(1, len(units) + 2, figsize=(4 * (len(units) + 2), 3.6))
+    styles = {"paper": "--", "improved": "-"}
+    outputs = list(dict.fromkeys(table["output"]))
+    colour = {o: f"C{i}" for i, o in enumerate(outputs)}
+    for ax, unit in zip(axes, units, strict=False):
+        for (recipe, o), grp in table[table["unit"] == unit].groupby(["recipe", "output"]):
+            ax.loglog(grp["n_train"], grp["test_mae"], styles[recipe], marker="o", ms=3,
+                      color=colour[o], label=f"{o}, {recipe}")
+        ax.set(xlabel="training samples", ylabel=f"test MAE ({unit})",
+               title=f"(a) test error, {unit}")
+        ax.legend(fontsize=7)
+    ax = axes[len(units)]
+    for (recipe, o), grp in table.groupby(["recipe", "output"]):
+        ax.loglog(grp["n_train"], grp["fit_s"], styles[recipe], marker="o", ms=3,
+                  color=colour[o], label=f"{o}, {recipe}")
+    ax.set(xlabel="training samples", ylabel="fit time per output (s)",
+           title="(b) training cost against samples")
+    ax.legend(fontsize=7)
+    ax = axes[-1]
+    for o, grp in growth.groupby("output"):
+        ax.plot(grp["neurons"], grp["seconds"], color=colour[o], label=o)
+    ax.set(xlabel="neurons", ylabel="growth time (s)",
+           title="(c) cost against neurons (largest size)")
+    ax.legend(fontsize=7)
+    fig.suptitle("Learning curves (ours): dashed paper recipe (raw lengths, paper's counts), "
+                 "solid improved inputs with the stopping rule", fontsize=9)
+    fig.tight_layout()
+    return fig
