@@ -163,17 +163,24 @@ entries:
     measured: "reports/nn_errors.md; figures/fig11_rmse_vs_neurons.png"
   - id: neuron_selection
     paper: "Sec. 3 ('trial and error until train and test errors were lowest and closest')"
-    question: "Choosing the neuron count on the test set would leak it."
-    decision: "Two selections, both reported: the paper's counts, and the count with the lowest error on a seeded held-out share of the training split (never the test split), up to max_neurons."
-    reason: "Test error is shown only in Fig. 11; the choice never sees it."
-    keys: [lolimot.validation_fraction, lolimot.max_neurons]
-    measured: "reports/nn_errors.md (selection validation); figures/fig11_rmse_vs_neurons.png"
+    question: "How many neurons per output; choosing the count on the test set would leak it, and the paper states no rule beyond that sentence."
+    decision: "Three counts, all reported: the paper's counts (the paper-faithful model); a stopping rule on a seeded held-out share of the training split (never the test split): grow each output until the last stop_window neurons lowered the best held-out RMSE by at most stop_min_rel_gain, keep the fewest neurons within that fraction of the held-out minimum, with a search cap (max_neurons) that reports/nn_errors.md flags if it ever binds; and, for comparison, the paper's rule as we read it on the same held-out curves (the count minimising held-out RMSE plus its gap to the training RMSE, column paper_rule_neurons)."
+    reason: "LoLiMoT grows one neuron per split, so one growth gives the held-out error of every count and the rule costs no refits; a relative gain over a window ignores single noisy steps. The paper's sentence has no threshold, and with the test set replaced by held-out data its 'closest' term favours small counts."
+    keys: [lolimot.validation_fraction, lolimot.max_neurons, lolimot.stop_window, lolimot.stop_min_rel_gain]
+    measured: "reports/nn_errors.md (rule_neurons, paper_rule_neurons, grown, cap_binds); figures/fig11_rmse_vs_neurons.png"
+  - id: query_neuron_budget
+    paper: "(extension; the FK query goal <= 5 us)"
+    question: "The rule's counts can exceed what one control-loop FK query may cost."
+    decision: "The selected models keep the rule's counts trimmed to query_neuron_budget neurons over the six outputs: while over budget, drop one neuron from the output whose held-out RMSE rises least relative to its value at the rule's count. The budget is a count, set from the query time measured on this machine (3.6 us at 900 neurons with the improved inputs, 2.6 us at 600, on the loaded 2-core machine), so the models do not depend on timing noise."
+    reason: "Query time grows linearly with the total neuron count; a count keeps the training deterministic, and reports/performance.md checks the measured time against the goal in every run."
+    keys: [lolimot.query_neuron_budget]
+    measured: "reports/performance.md (fk_single_us); reports/performance_lolimot.md; reports/baselines.md (improved, rule counts)"
   - id: improved_inputs
     paper: "(extension)"
     question: "The paper's recipe (raw lengths) gives errors of millimetres to centimetres."
-    decision: "An improved model, beside the paper's and never replacing it: inputs are the lengths plus the position trilaterated at zero angles (closed form, any number of cables), k_sigma chosen per output on held-out data. It is the controller's model (results/fk_model.json) because it has the lower held-out error."
+    decision: "An improved model, beside the paper's and never replacing it: inputs are the lengths plus the position trilaterated at zero angles (closed form, any number of cables), k_sigma chosen per output on held-out data from improved_k_sigma (one value, 1/3 as in Nelles's book, by default: every value tried costs a full growth), counts by the stopping rule within the query budget. It is the controller's model (results/fk_model.json) because it has the lower held-out error."
     reason: "The trilateration carries most of the position; the network then learns the static shift, which is small and smooth."
-    keys: [lolimot.improved_features, lolimot.improved_max_neurons, lolimot.improved_k_sigma]
+    keys: [lolimot.improved_features, lolimot.improved_max_neurons, lolimot.improved_k_sigma, lolimot.query_neuron_budget]
     measured: "reports/nn_errors.md (selection improved); reports/tracking.md"
   - id: off_manifold
     paper: "(extension)"
@@ -184,8 +191,15 @@ entries:
     measured: "reports/offmanifold.md"
   - id: baselines
     paper: "Sec. 3 (claim C4)"
-    question: "How the MLP and RBF networks the paper dismissed were set up."
-    decision: "One standardised multi-output MLP (Adam, early stopping) and RBF kernel ridge on a random training subset, each tuned over a small grid on the same held-out data as LoLiMoT."
-    reason: "A fair test of 'weak training power' needs each model tuned as carefully as LoLiMoT."
-    keys: [baselines.mlp_hidden, baselines.mlp_alpha, baselines.rbf_subset, baselines.rbf_gamma]
-    measured: "reports/baselines.md; reports/comparison.md (claim_mlp_rbf_weak)"
+    question: "How the MLP and RBF networks the paper dismissed were set up, and against which LoLiMoT they are judged."
+    decision: "One standardised multi-output MLP (Adam, early stopping) and RBF kernel ridge on a random training subset, each tuned over a small, bounded grid on the same held-out data as LoLiMoT (grid sizes, epochs and subset in the config; their wall time in reports/performance_baselines.md, of the order of LoLiMoT's training). The claim is judged three times: against the paper-count LoLiMoT (the replica's verdict) and against the rule-selected raw-length and improved-input models."
+    reason: "A fair test of 'weak training power' needs each model tuned with a comparable budget, and LoLiMoT selected as carefully as the baselines."
+    keys: [baselines.mlp_hidden, baselines.mlp_alpha, baselines.mlp_max_iter, baselines.rbf_subset, baselines.rbf_gamma, baselines.rbf_alpha]
+    measured: "reports/baselines.md; reports/performance_baselines.md; reports/comparison.md (claim_mlp_rbf_weak rows)"
+  - id: learning_curves
+    paper: "(extension)"
+    question: "How much data the method needs and how its training cost grows."
+    decision: "Nested training sets (the first n of one seeded permutation of the train split and the spare samples), the paper recipe and the improved inputs with the stopping rule, a few outputs (a horizontal position, the height, a tilt) to keep it cheap; test error on the fixed test split, fit time per output and growth time per neuron."
+    reason: "Nested sets and a fixed test split isolate the effect of the training-set size."
+    keys: [learning_curves.sizes, learning_curves.outputs]
+    measured: "reports/learning_curves.md; reports/performance_learning_curves.md; figures/ext_learning_curves.png"

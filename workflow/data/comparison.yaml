@@ -50,28 +50,76 @@ specs:
       where: {selection: validation, output: x, split: test}
       column: neurons
       tolerance: 0
-      note: "neurons chosen by validation error on part of the training set"
+      note: "raw lengths: the stopping rule's count on held-out training data, after the query budget"
+    - variant: paper_rule
+      source: reports/nn_errors.csv
+      where: {selection: validation, output: x, split: test}
+      column: paper_rule_neurons
+      tolerance: 0
+      note: "raw lengths: what the paper's 'lowest and closest' rule picks on the same held-out curves"
+    - variant: improved
+      source: reports/nn_errors.csv
+      where: {selection: improved, output: x, split: test}
+      column: neurons
+      tolerance: 0
+      note: "improved inputs: the stopping rule's count, after the query budget"
   neurons_y:
     - variant: validation
       source: reports/nn_errors.csv
       where: {selection: validation, output: y, split: test}
       column: neurons
       tolerance: 0
-      note: "neurons chosen by validation error on part of the training set"
+      note: "raw lengths: the stopping rule's count on held-out training data, after the query budget"
+    - variant: paper_rule
+      source: reports/nn_errors.csv
+      where: {selection: validation, output: y, split: test}
+      column: paper_rule_neurons
+      tolerance: 0
+      note: "raw lengths: what the paper's 'lowest and closest' rule picks on the same held-out curves"
+    - variant: improved
+      source: reports/nn_errors.csv
+      where: {selection: improved, output: y, split: test}
+      column: neurons
+      tolerance: 0
+      note: "improved inputs: the stopping rule's count, after the query budget"
   neurons_z:
     - variant: validation
       source: reports/nn_errors.csv
       where: {selection: validation, output: z, split: test}
       column: neurons
       tolerance: 0
-      note: "neurons chosen by validation error on part of the training set"
+      note: "raw lengths: the stopping rule's count on held-out training data, after the query budget"
+    - variant: paper_rule
+      source: reports/nn_errors.csv
+      where: {selection: validation, output: z, split: test}
+      column: paper_rule_neurons
+      tolerance: 0
+      note: "raw lengths: what the paper's 'lowest and closest' rule picks on the same held-out curves"
+    - variant: improved
+      source: reports/nn_errors.csv
+      where: {selection: improved, output: z, split: test}
+      column: neurons
+      tolerance: 0
+      note: "improved inputs: the stopping rule's count, after the query budget"
   neurons_gamma:
     - variant: validation
       source: reports/nn_errors.csv
       where: {selection: validation, output: gamma, split: test}
       column: neurons
       tolerance: 0
-      note: "neurons chosen by validation error on part of the training set"
+      note: "raw lengths: the stopping rule's count on held-out training data, after the query budget"
+    - variant: paper_rule
+      source: reports/nn_errors.csv
+      where: {selection: validation, output: gamma, split: test}
+      column: paper_rule_neurons
+      tolerance: 0
+      note: "raw lengths: what the paper's 'lowest and closest' rule picks on the same held-out curves"
+    - variant: improved
+      source: reports/nn_errors.csv
+      where: {selection: improved, output: gamma, split: test}
+      column: neurons
+      tolerance: 0
+      note: "improved inputs: the stopping rule's count, after the query budget"
   nn_mae_position:
     - variant: paper
       source: reports/nn_errors.csv
@@ -229,17 +277,57 @@ specs:
         where: {method: LoLiMoT paper}
         column: [mae_x_mm, mae_y_mm, mae_z_mm]
       claim: {op: ">", threshold: 1}
-      note: "MLP position MAE over the paper-recipe LoLiMoT's (> 1: the MLP is worse)"
+      note: "MLP position MAE over the paper-count LoLiMoT's (> 1: the MLP is worse)"
     - variant: rbf
       source: reports/baselines.csv
-      where: {method: RBF kernel ridge (tuned)}
+      where: {method: "RBF kernel ridge (tuned)"}
       column: [mae_x_mm, mae_y_mm, mae_z_mm]
       divide_by:
         source: reports/baselines.csv
         where: {method: LoLiMoT paper}
         column: [mae_x_mm, mae_y_mm, mae_z_mm]
       claim: {op: ">", threshold: 1}
-      note: "RBF position MAE over the paper-recipe LoLiMoT's"
+      note: "RBF position MAE over the paper-count LoLiMoT's (> 1: the RBF is worse)"
+    - variant: mlp_vs_validation
+      source: reports/baselines.csv
+      where: {method: "MLP (sklearn, tuned)"}
+      column: [mae_x_mm, mae_y_mm, mae_z_mm]
+      divide_by:
+        source: reports/baselines.csv
+        where: {method: LoLiMoT validation}
+        column: [mae_x_mm, mae_y_mm, mae_z_mm]
+      claim: {op: ">", threshold: 1}
+      note: "MLP position MAE over the rule-selected raw-length LoLiMoT's (> 1: the MLP is worse)"
+    - variant: rbf_vs_validation
+      source: reports/baselines.csv
+      where: {method: "RBF kernel ridge (tuned)"}
+      column: [mae_x_mm, mae_y_mm, mae_z_mm]
+      divide_by:
+        source: reports/baselines.csv
+        where: {method: LoLiMoT validation}
+        column: [mae_x_mm, mae_y_mm, mae_z_mm]
+      claim: {op: ">", threshold: 1}
+      note: "RBF position MAE over the rule-selected raw-length LoLiMoT's (> 1: the RBF is worse)"
+    - variant: mlp_vs_improved
+      source: reports/baselines.csv
+      where: {method: "MLP (sklearn, tuned)"}
+      column: [mae_x_mm, mae_y_mm, mae_z_mm]
+      divide_by:
+        source: reports/baselines.csv
+        where: {method: LoLiMoT improved}
+        column: [mae_x_mm, mae_y_mm, mae_z_mm]
+      claim: {op: ">", threshold: 1}
+      note: "MLP position MAE over the rule-selected improved-input LoLiMoT's (> 1: the MLP is worse)"
+    - variant: rbf_vs_improved
+      source: reports/baselines.csv
+      where: {method: "RBF kernel ridge (tuned)"}
+      column: [mae_x_mm, mae_y_mm, mae_z_mm]
+      divide_by:
+        source: reports/baselines.csv
+        where: {method: LoLiMoT improved}
+        column: [mae_x_mm, mae_y_mm, mae_z_mm]
+      claim: {op: ">", threshold: 1}
+      note: "RBF position MAE over the rule-selected improved-input LoLiMoT's (> 1: the RBF is worse)"
   claim_optimisation_slow:
     source: reports/performance_fk_methods.csv
     where: {id: eq5_multistart}

@@ -67,9 +67,9 @@ fk_batch_per_s:
   goal: {op: ">=", value: 1000000}
 fk_train_s:
   area: LoLiMoT FK
-  measure: "training all 6 outputs up to 30 neurons on the training set, one core"
+  measure: "training all FK models (paper, validation, improved; each output grown until the stopping rule), one core"
   source: reports/performance_lolimot.csv
-  where: {model: improved}
+  where: {model: "all models (paper + validation + improved)"}
   column: train_s
   unit: s
   goal: {op: "<=", value: 60}

@@ -56,11 +56,11 @@ def main(sm) -> None:
                          f"{v['chosen']}\nimproved grown {i['grown']}, rule {i['rule']}, kept "
                          f"{i['chosen']}; paper {paper_counts[o]}", fontsize=8)
     handles, labels = axes[0, 0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="lower center", ncol=6, fontsize=7)
+    fig.legend(handles, labels, loc="lower center", ncol=5, fontsize=7)
     fig.suptitle(f"LoLiMoT RMSE against neurons per output, grown until the stopping rule "
                  f"(raw lengths, and improved inputs {full.features});\ntest RMSE is shown only "
                  "here: every count was chosen on held-out training data", fontsize=9)
-    fig.tight_layout(rect=(0, 0.08, 1, 1))
+    fig.tight_layout(rect=(0, 0.1, 1, 1))
     save_figure(fig, str(sm.output[0]))
     plots.close(fig)
 

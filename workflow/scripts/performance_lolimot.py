@@ -15,10 +15,7 @@ from cablefk.physics.statics import StaticsParams, lowest_equilibrium
 
 EQ5_QUERIES = 5  # eq. 5 multi-start solves timed (each takes ~0.1 s)
 
-sm = snakemake  # noqa: F821
-
-
-def main() -> None:
+def main(sm) -> None:
     robot = Robot.from_config(sm.params.robot)
     Lt, _ = dataset_arrays(pd.read_parquet(sm.input.dataset), "test")
     samples = Lt[: min(len(Lt), 1000)]
@@ -49,6 +46,8 @@ def main() -> None:
                      "batch_1_thread_per_s": batch[1], "batch_threads": threads,
                      "batch_per_s": batch[threads], "train_s": fit_s, "eq5_query_us": eq5_us,
                      "speedup_ratio": eq5_us / single})
+    rows.append({"model": "all models (paper + validation + improved)",
+                 "train_s": sum(r["train_s"] for r in rows[:3])})
     table = pd.DataFrame(rows)
     grid_times = ", ".join(f"{k.removeprefix('improved_')} {v:.1f} s"
                            for k, v in timing["fit_seconds"].items() if k.startswith("improved_k"))
@@ -60,9 +59,10 @@ def main() -> None:
     `FKModel.predict` calls (all 6 outputs, in-process). `batch_per_s`: samples per second of one
     batched call on >= 200,000 rows split over `batch_threads` threads (this rule's Snakemake
     threads); `batch_1_thread_per_s` the same call on one thread. `train_s`: wall time to fit
-    all 6 outputs on {timing['n_train']} training samples (validation: grown to the maximum neuron
-    count on the fit part; improved: the same for every k_sigma of its grid, summed; paper: the
-    paper's counts on the whole split), one thread. Per grid point of the improved model:
+    all 6 outputs on {timing['n_train']} training samples (validation: every output grown on the fit
+    part until the stopping rule ends it, {timing['grown']['validation']}; improved: the same for
+    every k_sigma of its grid, summed, {timing['grown']['improved']}; paper: the paper's counts on
+    the whole split), one thread; `all models` sums the three. Per grid point of the improved model:
     {grid_times}. `eq5_query_us`:
     median of {EQ5_QUERIES} eq. 5 multi-start SLSQP solves ({params.starts} starts) in the same run;
     `speedup_ratio` = eq5_query_us / single_query_us.
@@ -70,5 +70,5 @@ def main() -> None:
     write_table(table, sm.output[0], title="LoLiMoT timing", notes=notes, md_path=sm.output[1])
 
 
-with rule_log(sm):
-    main()
+with rule_log(snakemake):  # noqa: F821
+    main(snakemake)  # noqa: F821
