@@ -16,10 +16,7 @@ from cablefk.report import plots
 
 OUTPUT = 2  # z
 
-sm = snakemake  # noqa: F821
-
-
-def main() -> None:
+def main(sm) -> None:
     model = FKModel.load(sm.input.model)
     reg = model.models[OUTPUT]
     L, _ = dataset_arrays(pd.read_parquet(sm.input.dataset), "train",
@@ -81,5 +78,5 @@ def main() -> None:
     plots.close(fig)
 
 
-with rule_log(sm):
-    main()
+with rule_log(snakemake):  # noqa: F821
+    main(snakemake)  # noqa: F821
