@@ -117,7 +117,7 @@ baselines:              # models the paper dismissed, on the same split (reports
 
 learning_curves:        # ours: FK test error and training cost against training-set size (reports/learning_curves.md)
   sizes: [2000, 5000, 10000, 20000, 35000, 48000]  # training-set sizes, count (at most train + spare kept samples)
-  outputs: [x, z, alpha]  # outputs fitted per size (a horizontal, the vertical and a tilt: keeps the rule cheap), names
+  outputs: [x, alpha]   # outputs fitted per size (a horizontal position and a tilt, the hardest of each kind for the improved inputs: keeps it cheap), names
 
 offmanifold:            # FK model on lengths off the zero-angle IK manifold (what a controller commands)
   test_samples: 2000    # perturbed test samples settled with MuJoCo, count

@@ -199,7 +199,7 @@ entries:
   - id: learning_curves
     paper: "(extension)"
     question: "How much data the method needs and how its training cost grows."
-    decision: "Nested training sets (the first n of one seeded permutation of the train split and the spare samples), the paper recipe and the improved inputs with the stopping rule, a few outputs (a horizontal position, the height, a tilt) to keep it cheap; test error on the fixed test split, fit time per output and growth time per neuron."
+    decision: "Nested training sets (the first n of one seeded permutation of the train split and the spare samples), the paper recipe and the improved inputs with the stopping rule, a few outputs (by default x and alpha, the hardest position and angle for the improved inputs) to keep it cheap; test error on the fixed test split, fit time per output and growth time per neuron."
     reason: "Nested sets and a fixed test split isolate the effect of the training-set size."
     keys: [learning_curves.sizes, learning_curves.outputs]
     measured: "reports/learning_curves.md; reports/performance_learning_curves.md; figures/ext_learning_curves.png"

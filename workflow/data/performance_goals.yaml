@@ -43,7 +43,7 @@ validation_within_tol:
   goal: {op: ">=", value: 100}
 fk_single_us:
   area: LoLiMoT FK
-  measure: "one FK query, all 6 outputs, in-process (controller model)"
+  measure: "one FK query, all 6 outputs, in-process (controller model: the stopping rule's counts within lolimot.query_neuron_budget)"
   source: reports/performance_lolimot.csv
   where: {model: [controller (improved), controller (validation)]}
   column: single_query_us
