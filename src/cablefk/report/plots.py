@@ -189,26 +189,31 @@ def learning_curve_figure(table, growth):
     styles = {"paper": "--", "improved": "-"}
     outputs = list(dict.fromkeys(table["output"]))
     colour = {o: f"C{i}" for i, o in enumerate(outputs)}
-    for ax, unit in zip(axes, units, strict=False):
+    sizes = sorted(set(table["n_train"]))
+    letters = "abcdefgh"
+    for i, (ax, unit) in enumerate(zip(axes, units, strict=False)):
         for (recipe, o), grp in table[table["unit"] == unit].groupby(["recipe", "output"]):
             ax.loglog(grp["n_train"], grp["test_mae"], styles[recipe], marker="o", ms=3,
                       color=colour[o], label=f"{o}, {recipe}")
         ax.set(xlabel="training samples", ylabel=f"test MAE ({unit})",
-               title=f"(a) test error, {unit}")
+               title=f"({letters[i]}) test error, {unit}")
         ax.legend(fontsize=7)
     ax = axes[len(units)]
     for (recipe, o), grp in table.groupby(["recipe", "output"]):
         ax.loglog(grp["n_train"], grp["fit_s"], styles[recipe], marker="o", ms=3,
                   color=colour[o], label=f"{o}, {recipe}")
     ax.set(xlabel="training samples", ylabel="fit time per output (s)",
-           title="(b) training cost against samples")
+           title=f"({letters[len(units)]}) training cost against samples")
     ax.legend(fontsize=7)
     ax = axes[-1]
     for o, grp in growth.groupby("output"):
         ax.plot(grp["neurons"], grp["seconds"], color=colour[o], label=o)
     ax.set(xlabel="neurons", ylabel="growth time (s)",
-           title="(c) cost against neurons (largest size)")
+           title=f"({letters[len(units) + 1]}) cost against neurons (largest size)")
     ax.legend(fontsize=7)
+    for ax in axes[:len(units) + 1]:  # after loglog, which resets the tick locators
+        ax.set_xticks(sizes, labels=[f"{s / 1000:g}k" for s in sizes])
+        ax.minorticks_off()
     fig.suptitle("Learning curves (ours): dashed paper recipe (raw lengths, paper's counts), "
                  "solid improved inputs with the stopping rule", fontsize=9)
     fig.tight_layout()
