@@ -347,12 +347,13 @@ class _Grower:
         return np.sum(((U - c) * inv) ** 2, axis=1)
 
     def _local_fit(self, phi: FloatArray, lo: FloatArray, hi: FloatArray,
-                   rows: NDArray[np.int64] | None = None) -> FloatArray:
+                   rows: tuple[FloatArray, FloatArray] | None = None) -> FloatArray:
         """Validity-weighted least squares of one LLM; returns ``[b, a]`` about the centre.
 
-        ``phi`` (N,) or, with ``rows``, (len(rows),): the weights of those samples only.
+        ``phi`` (N,) the weights of all samples or, with ``rows = (Ue, y)`` (the regressors
+        and targets of some samples), of those samples only.
         """
-        Ue, y = (self.Ue, self.y) if rows is None else (self.Ue[rows], self.y[rows])
+        Ue, y = (self.Ue, self.y) if rows is None else rows
         wx = Ue * phi[:, None]
         gram = wx.T @ Ue
         rhs = wx.T @ y
@@ -433,7 +434,7 @@ class _Grower:
         c_p, inv_p = self._centre_inv_sigma(lo, hi)
         members = np.flatnonzero(self.owner == leaf)
         near = np.flatnonzero(q_p < self.near_q)
-        Un, qn = U[near], q_p[near]
+        Un, qn, rows = U[near], q_p[near], (self.Ue[near], y[near])
         den0 = den[near] - mu_p[near]
         num0 = num[near] - mu_p[near] * yh_p[near]
         best, best_sse = None, np.inf
@@ -452,10 +453,10 @@ class _Grower:
             num1 = num0.copy()
             coefs = []
             for lo_c, hi_c, muc in parts:
-                coef = self._local_fit(muc / den1, lo_c, hi_c, near)
-                num1 += muc * self._llm(self.Ue[near], coef, lo_c, hi_c)
+                coef = self._local_fit(muc / den1, lo_c, hi_c, rows)
+                num1 += muc * self._llm(rows[0], coef, lo_c, hi_c)
                 coefs.append(coef)
-            sse = float(np.sum((y[near] - num1 / den1) ** 2))  # the rest is common to all dims
+            sse = float(np.sum((rows[1] - num1 / den1) ** 2))  # the rest is common to all dims
             if sse < best_sse:
                 best, best_sse = (int(dim), coefs, lower), sse
         if best is None:
