@@ -43,7 +43,7 @@ validation_within_tol:
   goal: {op: ">=", value: 100}
 fk_single_us:
   area: LoLiMoT FK
-  measure: "one FK query, all 6 outputs, in-process (controller model)"
+  measure: "one FK query, all 6 outputs, in-process (controller model: the stopping rule's counts within lolimot.query_neuron_budget)"
   source: reports/performance_lolimot.csv
   where: {model: [controller (improved), controller (validation)]}
   column: single_query_us
@@ -67,9 +67,9 @@ fk_batch_per_s:
   goal: {op: ">=", value: 1000000}
 fk_train_s:
   area: LoLiMoT FK
-  measure: "training all 6 outputs up to 30 neurons on the training set, one core"
+  measure: "training all FK models (paper, validation, improved; each output grown until the stopping rule), one core"
   source: reports/performance_lolimot.csv
-  where: {model: improved}
+  where: {model: "all models (paper + validation + improved)"}
   column: train_s
   unit: s
   goal: {op: "<=", value: 60}
