@@ -43,6 +43,7 @@ def rules_and_localrules() -> tuple[set[str], set[str]]:
     text = "\n".join(p.read_text() for p in (REPO / "workflow" / "rules").glob("*.smk"))
     text += (REPO / "Snakefile").read_text()
     rules = set(re.findall(r"^rule (\w+):", text, re.MULTILINE))
+    rules |= set(re.findall(r"^use rule \w+ as (\w+) with:", text, re.MULTILINE))
     local = {name.strip() for line in re.findall(r"^localrules:(.*)$", text, re.MULTILINE)
              for name in line.split(",")}
     return rules, local

@@ -20,6 +20,7 @@ STREAMS: dict[str, int] = {
     "baselines": 51,                  # baselines: validation split, RBF subset, eq. 5 draws
     "offmanifold_test": 52,           # off-manifold test samples (length noise)
     "offmanifold_train": 53,          # off-manifold training augmentation
+    "learning_curves": 54,            # learning curves: the pool permutation, held-out splits
     "uniqueness": 401,                # uniqueness study: chosen length sets, starts, releases
     "fk_methods": 402,                # performance_fk_methods: the timed samples
     "dataset_split": zlib.crc32(b"cablefk.dataset.split"),    # data.shards: train/test split

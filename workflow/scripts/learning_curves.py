@@ -7,13 +7,12 @@ times against samples and neurons) and figures/ext_learning_curves.png.
 import numpy as np
 import pandas as pd
 
+from cablefk import streams
 from cablefk.data.dataset import dataset_arrays
 from cablefk.files import rule_log, save_figure, write_table
 from cablefk.learn.curves import learning_curves
 from cablefk.model.robot import Robot
 from cablefk.report import plots
-
-STAGE = 52  # random draws of this rule: the pool permutation and the held-out splits
 
 
 def main(sm) -> None:
@@ -22,7 +21,7 @@ def main(sm) -> None:
     parts = [dataset_arrays(df, s, limit) for s in ("train", "spare")]
     L, P = (np.vstack([p[i] for p in parts]) for i in (0, 1))
     Lt, Pt = dataset_arrays(df, "test", limit)
-    rng = np.random.default_rng(np.random.SeedSequence([sm.params.seed, STAGE]))
+    rng = streams.rng(sm.params.seed, "learning_curves")
     rows, growth = learning_curves(L, P, Lt, Pt, Robot.from_config(sm.params.robot), lolimot,
                                    cfg["sizes"], cfg["outputs"], rng)
     table = pd.DataFrame(rows)

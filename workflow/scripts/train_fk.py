@@ -9,7 +9,6 @@ from cablefk.learn.fk import OUTPUTS, train_models
 from cablefk.model.robot import Robot
 
 
-
 def main(sm) -> None:
     robot = Robot.from_config(sm.params.robot)
     limit = sm.params.angle_limit_deg  # deg
