@@ -68,6 +68,7 @@ dataset:                # the settled dataset (cablefk.data.shards), results/dat
   shards: 8             # count, Snakemake jobs the sweeps are split into (whole layers each)
   n_train: 35000        # count, kept samples in the train split (paper: "fewer than 35 thousand")
   n_test: 18000         # count, kept samples in the test split (paper: "about 18 thousand")
+  max_samples: 1000000  # count, refuse sweeps that command more samples than this (the paper's sweeps: ~90,000)
 
 statics:                # equilibrium solvers (cablefk.physics.statics): eq. 5 multi-start SLSQP, SOCPs
   starts: 16            # SLSQP starts per eq. 5 query (first level, the rest random), count

@@ -7,6 +7,7 @@ import pandas as pd
 import pytest
 import yaml
 
+from cablefk import files
 from cablefk.data import dataset, shards, sweeps
 from cablefk.model.robot import Robot
 from cablefk.physics import sim
@@ -102,7 +103,7 @@ def test_summary_counts_add_up(smoke):
 def test_parquet_is_written_atomically(tmp_path, smoke):
     df = smoke[-1]
     target = tmp_path / "dataset.parquet"
-    shards.write_parquet(df, target)
+    files.write_parquet(df, target)
     pd.testing.assert_frame_equal(pd.read_parquet(target), df)
 
     class Boom(Exception):
@@ -111,7 +112,7 @@ def test_parquet_is_written_atomically(tmp_path, smoke):
     bad = df.copy()
     bad["converged"] = [Boom() for _ in range(len(bad))]  # pyarrow cannot write this
     with pytest.raises(Exception):  # noqa: B017 (pyarrow's own error type)
-        shards.write_parquet(bad, tmp_path / "partial.parquet")
+        files.write_parquet(bad, tmp_path / "partial.parquet")
     assert not (tmp_path / "partial.parquet").exists()
     assert [p.name for p in tmp_path.iterdir()] == ["dataset.parquet"]
 

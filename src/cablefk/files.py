@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import json
 import os
-import tempfile
+import secrets
 import textwrap
 from collections.abc import Iterator
 from contextlib import contextmanager
@@ -18,15 +18,33 @@ from typing import Any
 import pandas as pd
 
 
+def _create_beside(target: Path) -> Path:
+    """Create a new empty file beside ``target`` with the mode the umask gives.
+
+    ``tempfile.mkstemp`` makes its file mode 0600 whatever the umask, so an output moved into
+    place from it would be unreadable by group and others on a shared file system; ``os.open``
+    with 0666 lets the kernel apply the umask (0644 under umask 022), as a plain ``open`` does.
+    """
+    while True:
+        tmp = target.parent / f".{target.name}.{secrets.token_hex(6)}{target.suffix}"
+        try:
+            os.close(os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666))
+        except FileExistsError:  # another writer's temporary file: draw another name
+            continue
+        return tmp
+
+
 @contextmanager
 def atomic_path(path: str | Path) -> Iterator[Path]:
-    """Yield a temporary path beside ``path``; move it into place only if the block succeeds."""
+    """Yield a temporary path beside ``path``; move it into place only if the block succeeds.
+
+    The file gets the mode a plain ``open`` would give it (0666 minus the umask).
+    """
     target = Path(path)
     target.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=target.suffix)
-    os.close(fd)
+    tmp = _create_beside(target)
     try:
-        yield Path(tmp)
+        yield tmp
         os.replace(tmp, target)
     finally:
         if os.path.exists(tmp):
@@ -71,6 +89,38 @@ def write_text(text: str, path: str | Path) -> None:
     """Write text atomically."""
     with atomic_path(path) as tmp:
         tmp.write_text(text)
+
+
+def write_csv(df: pd.DataFrame, path: str | Path) -> None:
+    """Write a table as CSV (no index, ``\\n`` line ends) atomically."""
+    with atomic_path(path) as tmp:
+        df.to_csv(tmp, index=False, lineterminator="\n")
+
+
+def write_parquet(df: pd.DataFrame, path: str | Path,
+                  metadata: dict[str, str] | None = None) -> None:
+    """Write a table as Parquet (no index) atomically.
+
+    ``metadata``: extra key/value strings stored in the file's schema metadata (read back with
+    :func:`parquet_metadata`), e.g. where the table came from.
+    """
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    table = pa.Table.from_pandas(df, preserve_index=False)
+    if metadata:
+        extra = {k.encode(): v.encode() for k, v in metadata.items()}
+        table = table.replace_schema_metadata({**(table.schema.metadata or {}), **extra})
+    with atomic_path(path) as tmp:
+        pq.write_table(table, tmp)
+
+
+def parquet_metadata(path: str | Path) -> dict[str, str]:
+    """The key/value strings of a Parquet file's schema metadata (without pandas' own)."""
+    import pyarrow.parquet as pq
+
+    raw = pq.read_schema(path).metadata or {}
+    return {k.decode(): v.decode() for k, v in raw.items() if k != b"pandas"}
 
 
 def write_json(obj: Any, path: str | Path) -> None:

@@ -2,12 +2,16 @@
 import json
 import os
 
-from snakemake.utils import min_version, validate
+from snakemake.utils import min_version
+
+from cablefk.checks import check_config
 
 min_version("9.0")
 
-# Stops before any job runs, naming the key that is wrong (cablefk.model.config adds the fix).
-validate(config, schema="../schemas/config.schema.json")
+# Stops at DAG parse time, before any job (so `snakemake -n` refuses too): the schema
+# (workflow/schemas/config.schema.json), finite numbers, then the checks across keys; the
+# message names every key that is wrong, its value and the fix.
+check_config(config)
 
 # Every stage's rules file appends its final outputs here; `rule all` requests them all.
 ALL_TARGETS = []

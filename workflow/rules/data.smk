@@ -2,6 +2,7 @@
 # the MJCF model, IK layer sweeps settled in MuJoCo in shards, the merged and split dataset,
 # its summary, Figs. 2 and 6, and the settling benchmark.
 
+# Shard files are numbered with at least three digits (shard_007, shard_1234): any count works.
 DATASET_SHARDS = [f"results/dataset/shard_{k:03d}.parquet"
                   for k in range(config["dataset"]["shards"])]
 EXTRA_BENCHMARKS += [f"results/benchmarks/dataset_shard_{k:03d}.tsv"
@@ -9,7 +10,7 @@ EXTRA_BENCHMARKS += [f"results/benchmarks/dataset_shard_{k:03d}.tsv"
 
 
 wildcard_constraints:
-    shard=r"\d{3}",
+    shard=r"\d+",
 
 
 rule model_xml:
@@ -51,6 +52,9 @@ rule dataset_merge:
     output:
         "results/dataset.parquet",
     params:
+        robot=config["robot"],
+        sweeps=config["sweeps"],
+        sim=config["sim"],
         dataset=config["dataset"],
         seed=config["seed"],
         angle_limit_deg=config["angle_limit_deg"],

@@ -19,6 +19,8 @@ table, flagged and counted, never silently).
 from __future__ import annotations
 
 import dataclasses
+import hashlib
+import json
 import zlib
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -28,9 +30,9 @@ import numpy as np
 import pandas as pd
 from numpy.typing import NDArray
 
+from cablefk import files
 from cablefk.data.dataset import POSE_COLUMNS, columns, kept_mask
 from cablefk.data.sweeps import SweepParams, sweep_lengths
-from cablefk.files import atomic_path
 from cablefk.model.robot import Robot
 from cablefk.physics.sim import Settler, SettleResult, SimParams
 
@@ -40,14 +42,15 @@ SPLIT_STAGE = zlib.crc32(b"cablefk.dataset.split")
 
 @dataclasses.dataclass(frozen=True)
 class DatasetParams:
-    """Config section ``dataset``: shard count and split sizes (counts)."""
+    """Config section ``dataset``: shard count, split sizes and the sample cap (counts)."""
 
     shards: int
     n_train: int
     n_test: int
+    max_samples: int = 1_000_000
 
     def __post_init__(self) -> None:
-        for name in ("shards", "n_train", "n_test"):
+        for name in ("shards", "n_train", "n_test", "max_samples"):
             value = getattr(self, name)
             if not isinstance(value, int | np.integer) or value < 1:
                 raise ValueError(f"dataset.{name}: must be a positive integer, got {value!r}")
@@ -56,7 +59,8 @@ class DatasetParams:
     def from_config(cls, section: Mapping[str, Any]) -> DatasetParams:
         """Parameters from the ``dataset`` config section."""
         known = {f.name for f in dataclasses.fields(cls)}
-        unknown, missing = sorted(set(section) - known), sorted(known - set(section))
+        required = {"shards", "n_train", "n_test"}
+        unknown, missing = sorted(set(section) - known), sorted(required - set(section))
         if unknown or missing:
             raise ValueError(f"dataset: unknown keys {unknown}, missing keys {missing}")
         return cls(**dict(section))
@@ -128,14 +132,102 @@ def assign_split(df: pd.DataFrame, params: DatasetParams, seed: int,
     return out
 
 
+#: Key of a shard file's Parquet metadata that holds its :class:`ShardRecord` (JSON).
+SHARD_KEY = "cablefk.shard"
+
+
+def config_digest(robot: Mapping[str, Any], sweeps: Mapping[str, Any],
+                  sim: Mapping[str, Any]) -> str:
+    """SHA-256 (hex) of the config sections a shard's rows depend on: robot, sweeps, sim.
+
+    The shard count is not in it: a sweep's rows do not depend on how sweeps are split.
+    """
+    text = json.dumps({"robot": robot, "sweeps": sweeps, "sim": sim}, sort_keys=True)
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+@dataclasses.dataclass(frozen=True)
+class ShardRecord:
+    """What a shard file holds: shard ``shard`` of ``shards``, its sweep ids, its config."""
+
+    shard: int
+    shards: int
+    sweeps: tuple[int, ...]
+    config_sha256: str
+
+    def to_metadata(self) -> dict[str, str]:
+        """The Parquet metadata entry of this record."""
+        return {SHARD_KEY: json.dumps(dataclasses.asdict(self), sort_keys=True)}
+
+    @classmethod
+    def from_metadata(cls, meta: Mapping[str, str], name: str) -> ShardRecord:
+        """The record of a shard file's metadata; ``name`` (the file) is used in errors."""
+        if SHARD_KEY not in meta:
+            raise ValueError(f"shard {name}: has no {SHARD_KEY!r} record (written by an older "
+                             "version or another program); delete it and rerun")
+        try:
+            raw = json.loads(meta[SHARD_KEY])
+            return cls(shard=int(raw["shard"]), shards=int(raw["shards"]),
+                       sweeps=tuple(int(k) for k in raw["sweeps"]),
+                       config_sha256=str(raw["config_sha256"]))
+        except (ValueError, KeyError, TypeError) as exc:
+            raise ValueError(f"shard {name}: malformed {SHARD_KEY!r} record ({exc!r}); "
+                             "delete it and rerun") from None
+
+
+def write_shard(df: pd.DataFrame, path: str | Path, record: ShardRecord) -> None:
+    """Write a shard table with its record, atomically."""
+    files.write_parquet(df, path, metadata=record.to_metadata())
+
+
+def read_shard(path: str | Path) -> tuple[pd.DataFrame, ShardRecord]:
+    """A shard table and its record (ValueError naming the file if it has none)."""
+    record = ShardRecord.from_metadata(files.parquet_metadata(path), str(path))
+    return pd.read_parquet(path), record
+
+
+def check_shards(shards: Sequence[tuple[str, pd.DataFrame, ShardRecord]], digest: str,
+                 n_sweeps: int, samples_per_sweep: int) -> None:
+    """Refuse a set of shards that is not exactly the sweeps of one config, in order.
+
+    Args:
+        shards: ``(name, table, record)`` per shard file, in shard order (``name`` is used in
+            errors, e.g. the file path).
+        digest: :func:`config_digest` of the config the merge runs with.
+        n_sweeps: sweeps the config makes; each must be held by one shard, once.
+        samples_per_sweep: rows every sweep must have.
+
+    Raises:
+        ValueError: naming the shard file, what it holds and what was expected.
+    """
+    fix = "delete it and rerun the workflow"
+    for k, (name, df, rec) in enumerate(shards):
+        if rec.config_sha256 != digest:
+            raise ValueError(f"shard {name}: made from another config (robot, sweeps or sim "
+                             f"differ: digest {rec.config_sha256[:12]} != {digest[:12]}); {fix}")
+        expected = shard_sweeps(n_sweeps, len(shards), k).tolist()
+        if (rec.shard, rec.shards, list(rec.sweeps)) != (k, len(shards), expected):
+            raise ValueError(f"shard {name}: holds shard {rec.shard} of {rec.shards} (sweeps "
+                             f"{list(rec.sweeps)}), expected shard {k} of {len(shards)} (sweeps "
+                             f"{expected}); {fix}")
+        counts = df["sweep"].value_counts().to_dict()
+        wrong = {int(s): int(c) for s, c in counts.items()
+                 if int(s) not in rec.sweeps or c != samples_per_sweep}
+        if wrong or len(counts) != len(rec.sweeps):
+            raise ValueError(f"shard {name}: rows per sweep {dict(sorted(counts.items()))} do "
+                             f"not match its record (sweeps {list(rec.sweeps)}, "
+                             f"{samples_per_sweep} rows each); {fix}")
+    held = np.concatenate([np.asarray(rec.sweeps, dtype=np.int64) for _, _, rec in shards]
+                          or [np.zeros(0, np.int64)])
+    seen = np.bincount(held, minlength=n_sweeps)
+    if held.size != n_sweeps or np.any(seen != 1):
+        raise ValueError(f"shards: sweeps missing {np.flatnonzero(seen == 0).tolist()}, "
+                         f"repeated {np.flatnonzero(seen > 1).tolist()}; {fix}")
+
+
 def merge_shards(frames: Sequence[pd.DataFrame]) -> pd.DataFrame:
     """Concatenate shard tables in sweep order (stable within a sweep)."""
     df = pd.concat(list(frames), ignore_index=True)
     order = np.argsort(df["sweep"].to_numpy(), kind="stable")
     return df.iloc[order].reset_index(drop=True)
 
-
-def write_parquet(df: pd.DataFrame, path: str | Path) -> None:
-    """Write a table as Parquet atomically (a killed job leaves no partial file)."""
-    with atomic_path(path) as tmp:
-        df.to_parquet(tmp, index=False)

@@ -3,11 +3,20 @@
 The schema ships inside the package (``cablefk/model/config.schema.json``) so that the
 library validates a robot without knowing where the pipeline lives; the workflow's
 ``workflow/schemas/config.schema.json`` is a link to the same file.
+
+Two rules JSON Schema cannot state are added here, for every key: a number must be finite
+(YAML's ``.nan`` and ``.inf`` are floats that pass ``"type": "number"`` and every bound), and an
+``"integer"`` must be written as a whole number without a decimal point (JSON Schema counts
+``2.0`` as an integer, Python's ``range`` does not). Checks that need more than one key live in
+:mod:`cablefk.checks`.
 """
 
 from __future__ import annotations
 
+import difflib
 import json
+import math
+from collections.abc import Iterator
 from functools import cache
 from importlib import resources
 from pathlib import Path
@@ -15,6 +24,9 @@ from typing import Any
 
 import jsonschema
 import yaml
+
+#: Most problems listed in one error message.
+MAX_LISTED = 20
 
 
 class ConfigError(ValueError):
@@ -28,27 +40,92 @@ def schema() -> dict[str, Any]:
     return json.loads(text)
 
 
-def _key_path(error: jsonschema.ValidationError) -> str:
-    return ".".join(str(p) for p in error.absolute_path) or "<top level>"
+def key_path(parts: Any) -> str:
+    """``robot.anchors[2][0]`` from the path parts ``["robot", "anchors", 2, 0]``."""
+    out = ""
+    for part in parts:
+        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
+    return out or "<top level>"
 
 
-def validate(config: dict[str, Any], section: str | None = None) -> None:
-    """Validate ``config`` (or one top-level ``section`` of it) against the schema.
+def _is_integer(_checker: Any, value: Any) -> bool:
+    return isinstance(value, int) and not isinstance(value, bool)
 
-    Raises :class:`ConfigError` naming the offending key and what was expected.
-    """
+
+#: Draft 2020-12 with integers that are Python ints (``2.0`` is refused for a count).
+_Validator = jsonschema.validators.extend(
+    jsonschema.Draft202012Validator,
+    type_checker=jsonschema.Draft202012Validator.TYPE_CHECKER.redefine("integer", _is_integer))
+
+
+def _hint(error: jsonschema.ValidationError) -> str:
+    """The fix for a schema error, where the bare message does not say it."""
+    value = error.instance
+    if error.validator == "type" and isinstance(value, str):
+        try:
+            float(value)
+        except ValueError:
+            return ""
+        return (f"; YAML reads {value} as a string: write the number with a decimal point "
+                f"and a signed exponent (e.g. 1.0e-10 for 1e-10)")
+    if error.validator == "type" and isinstance(value, float) and "integer" in str(
+            error.validator_value):
+        return "; a count is written as a whole number without a decimal point (e.g. 2, not 2.0)"
+    if error.validator == "additionalProperties" and isinstance(value, dict):
+        known = sorted(error.schema.get("properties", {}))
+        extra = sorted(set(value) - set(known))
+        close = {k: difflib.get_close_matches(str(k), known, n=1) for k in extra}
+        guesses = ", ".join(f"{c[0]!r} for {k!r}" for k, c in close.items() if c)
+        return (f"; remove it or fix its name (did you mean {guesses}?)" if guesses
+                else f"; remove it; known keys: {', '.join(known)}")
+    if error.validator == "required":
+        return "; add it (config.yaml shows its meaning and unit)"
+    description = error.schema.get("description")
+    return f" (expected: {description})" if description else ""
+
+
+def non_finite(value: Any, parts: tuple[Any, ...] = ()) -> Iterator[str]:
+    """A problem line for every NaN or infinite number in ``value``, naming its key path."""
+    if isinstance(value, float) and not math.isfinite(value):
+        yield (f"{key_path(parts)}: {value} is not a finite number; every number in the config "
+               "must be finite (write the value itself, not .nan or .inf)")
+    elif isinstance(value, dict):
+        for key, item in value.items():
+            yield from non_finite(item, (*parts, key))
+    elif isinstance(value, list | tuple):
+        for i, item in enumerate(value):
+            yield from non_finite(item, (*parts, i))
+
+
+def problems(config: Any, section: str | None = None) -> list[str]:
+    """Every schema problem of ``config`` (or of one top-level ``section``), one line each."""
     full = schema()
     if section is None:
         sub = full
     else:
         sub = dict(full["properties"][section])
         sub["$defs"] = full.get("$defs", {})
-    validator = jsonschema.Draft202012Validator(sub)
-    errors = sorted(validator.iter_errors(config), key=lambda e: list(e.absolute_path))
-    if errors:
-        prefix = f"{section}." if section else ""
-        lines = [f"  {prefix}{_key_path(e)}: {e.message}" for e in errors[:10]]
-        raise ConfigError("invalid config:\n" + "\n".join(lines))
+    prefix = (section,) if section else ()
+    errors = sorted(_Validator(sub).iter_errors(config),
+                    key=lambda e: list(map(str, e.absolute_path)))
+    lines = [f"{key_path((*prefix, *e.absolute_path))}: {e.message}{_hint(e)}" for e in errors]
+    return lines + list(non_finite(config, prefix))
+
+
+def raise_problems(lines: list[str]) -> None:
+    """Raise :class:`ConfigError` listing ``lines`` (at most :data:`MAX_LISTED`), if any."""
+    if lines:
+        more = len(lines) - MAX_LISTED
+        shown = lines[:MAX_LISTED] + ([f"... and {more} more"] if more > 0 else [])
+        raise ConfigError("invalid config:\n" + "\n".join(f"  {line}" for line in shown))
+
+
+def validate(config: dict[str, Any], section: str | None = None) -> None:
+    """Validate ``config`` (or one top-level ``section`` of it) against the schema.
+
+    Raises :class:`ConfigError` naming each offending key, its value and what was expected.
+    """
+    raise_problems(problems(config, section))
 
 
 def load(path: str | Path) -> dict[str, Any]:
