@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import copy
+import re
 
 import pytest
 import yaml
 
+from cablefk import checks
 from cablefk.model import config
 from cablefk.model.robot import Robot
 
@@ -70,3 +72,132 @@ def test_missing_top_level_key_is_named(tmp_path):
     path.write_text(yaml.safe_dump(cfg))
     with pytest.raises(config.ConfigError, match="'seed' is a required property"):
         config.load(path)
+
+
+# ------------------------------------------------------------ rules of the schema file
+def object_nodes(node: dict, path: str = "") -> list[tuple[str, dict]]:
+    """Every object schema under ``node`` with its key path."""
+    found = [(path or "<top level>", node)] if node.get("type") == "object" else []
+    for key, sub in node.get("properties", {}).items():
+        found += object_nodes(sub, f"{path}.{key}" if path else key)
+    return found
+
+
+#: Objects whose keys are names of another library's settings, checked by cablefk.checks.
+OPEN_MAPS = {"statics.clarabel"}
+
+
+def test_every_object_of_the_schema_refuses_unknown_keys():
+    nodes = object_nodes(config.schema())
+    assert len(nodes) > 15
+    loose = [p for p, node in nodes if node.get("additionalProperties") is not False]
+    assert sorted(loose) == sorted(OPEN_MAPS)
+
+
+def test_every_section_is_required():
+    full = config.schema()
+    assert full["additionalProperties"] is False
+    assert sorted(full["required"]) == sorted(full["properties"])
+
+
+def leaves(value, path=()):
+    """``(path, value)`` of every number, string or bool in a config."""
+    if isinstance(value, dict):
+        return [leaf for k, v in value.items() for leaf in leaves(v, (*path, k))]
+    if isinstance(value, list):
+        return [leaf for i, v in enumerate(value) for leaf in leaves(v, (*path, i))]
+    return [(path, value)]
+
+
+def with_value(cfg: dict, path: tuple, value) -> dict:
+    out = copy.deepcopy(cfg)
+    node = out
+    for key in path[:-1]:
+        node = node[key]
+    node[path[-1]] = value
+    return out
+
+
+REPO_LEAVES = leaves(load_repo_config())
+NUMBERS = [p for p, v in REPO_LEAVES if isinstance(v, int | float) and not isinstance(v, bool)]
+
+
+def schema_at(path: tuple) -> dict:
+    """The schema of the config value at ``path`` (properties, items and $ref followed)."""
+    full = config.schema()
+    node = full
+    for key in path:
+        node = node["items"] if isinstance(key, int) else node["properties"][key]
+        while "$ref" in node:
+            node = full["$defs"][node["$ref"].split("/")[-1]]
+    return node
+
+
+INTEGERS = [p for p in NUMBERS if p[:2] != ("statics", "clarabel")
+            and "integer" in str(schema_at(p).get("type"))]
+
+
+@pytest.mark.parametrize("bad", [float("nan"), float("inf"), -float("inf")])
+def test_every_number_refuses_nan_and_infinity(bad):
+    cfg = load_repo_config()
+    assert len(NUMBERS) > 100
+    for path in NUMBERS:
+        name = config.key_path(path)
+        with pytest.raises(config.ConfigError, match=re.escape(f"{name}: {bad} is not a finite")):
+            config.validate(with_value(cfg, path, bad))
+
+
+def test_every_count_refuses_a_decimal_point():
+    cfg = load_repo_config()
+    assert len(INTEGERS) > 40
+    for path in INTEGERS:
+        value = float(dict(leaves(cfg))[path])
+        with pytest.raises(config.ConfigError,
+                           match=re.escape(f"{config.key_path(path)}: {value} is not of type")):
+            config.validate(with_value(cfg, path, value))
+
+
+def mappings(value, path=()):
+    if isinstance(value, dict):
+        yield path
+        for key, sub in value.items():
+            yield from mappings(sub, (*path, key))
+
+
+def test_every_mapping_refuses_an_unknown_key():
+    cfg = load_repo_config()
+    paths = [p for p in mappings(cfg) if p != ("statics", "clarabel")]
+    assert len(paths) > 15
+    for path in paths:
+        bad = copy.deepcopy(cfg)
+        node = bad
+        for key in path:
+            node = node[key]
+        node["no_such_key"] = 1
+        with pytest.raises(config.ConfigError, match=re.escape(
+                f"{config.key_path(path)}: Additional properties are not allowed "
+                "('no_such_key' was unexpected)")):
+            config.validate(bad)
+
+
+def test_repo_and_smoke_configs_pass_every_check():
+    with open(REPO / "tests" / "smoke_config.yaml") as fh:
+        smoke = yaml.safe_load(fh) or {}
+    checks.check_config(load_repo_config())
+    checks.check_config(deep_merge(load_repo_config(), smoke))
+
+
+def test_checks_report_every_problem_at_once():
+    cfg = load_repo_config()
+    cfg["robot"]["inertia"] = [0.001, 0.001, 0.005]
+    cfg["dataset"]["shards"] = 500
+    with pytest.raises(config.ConfigError) as err:
+        checks.check_config(cfg)
+    assert "robot.inertia" in str(err.value) and "dataset.shards" in str(err.value)
+
+
+def test_a_registered_check_runs(monkeypatch):
+    monkeypatch.setattr(checks, "CHECKS", list(checks.CHECKS))
+    checks.check("seed")(lambda cfg: [f"seed: {cfg['seed']} is unlucky; pick another"])
+    with pytest.raises(config.ConfigError, match="seed: 20261213 is unlucky"):
+        checks.check_config(load_repo_config())

@@ -108,7 +108,10 @@ def dataset_builds(cfg: Config) -> Iterator[str]:
 @check("robot", "control", "sim")
 def tracking_builds(cfg: Config) -> Iterator[str]:
     """``TrackingSetup.from_config``: the helix, the loop's gains and rates, the plant limits."""
-    yield from _refused(lambda: TrackingSetup.from_config(cfg["robot"], cfg["control"], cfg["sim"]))
+    for line in _refused(lambda: TrackingSetup.from_config(cfg["robot"], cfg["control"],
+                                                           cfg["sim"])):
+        # Helix names its keys within its own section; give the whole path.
+        yield f"control.{line}" if line.startswith("helix.") else line
 
 
 @check("emulated", "seed")
@@ -193,7 +196,10 @@ def clarabel_settings_exist(cfg: Config) -> Iterator[str]:
     import clarabel
 
     known = clarabel.DefaultSettings()
-    for key in cfg["statics"]["clarabel"]:
+    for key, value in cfg["statics"]["clarabel"].items():
         if not hasattr(known, key):
             yield (f"statics.clarabel.{key}: not a setting of clarabel.DefaultSettings; remove "
                    "it or fix its name (see the Clarabel documentation, 'Settings')")
+        elif type(getattr(known, key)) is int and type(value) is not int:
+            yield (f"statics.clarabel.{key}: {value!r} is not a whole number; Clarabel takes "
+                   "a count here (write it without a decimal point)")

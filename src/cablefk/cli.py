@@ -16,6 +16,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from cablefk.learn.fk import DISPLAY, OUTPUTS, UNITS, FKModel
+from cablefk.model.robot import check_lengths
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -39,14 +40,37 @@ def format_pose(pose: Sequence[float], si: bool = False) -> str:
     return "\n".join(lines)
 
 
+def pose_for(model_path: str, lengths: Sequence[float]) -> np.ndarray:
+    """The pose ``(6,)`` (m, rad) the model file gives for ``lengths`` (m), every input checked.
+
+    Raises:
+        ValueError: the model file is missing or damaged, or the lengths are the wrong count,
+            not positive or not finite; the message names the file or the argument.
+    """
+    model = FKModel.load(model_path)
+    # Checked here, not left to predict(): its one-sample fast path (the control loop's)
+    # leaves the sign of the lengths to the caller.
+    checked = check_lengths(np.array(lengths, dtype=float), model.n_cables, "lengths",
+                            max_ndim=1)
+    pose = model.predict(checked)
+    if not np.all(np.isfinite(pose)):
+        raise ValueError(f"{model_path}: the model gives a non-finite pose {pose.tolist()}; "
+                         "the file is damaged: write the model again")
+    return pose
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point of the ``cablefk`` console script; returns the exit status."""
+    """Entry point of the ``cablefk`` console script; returns the exit status.
+
+    A user error (bad file, bad lengths) prints one line to stderr and returns 2, as argparse
+    does for a bad command line; no traceback.
+    """
     args = _parser().parse_args(argv)
     try:
-        model = FKModel.load(args.model)
-        pose = model.predict(np.array(args.lengths, dtype=float))
+        pose = pose_for(args.model, args.lengths)
     except (ValueError, OSError) as exc:
-        print(f"cablefk fk: error: {exc}", file=sys.stderr)
+        message = " ".join(str(exc).split())  # one line, whatever the message holds
+        print(f"cablefk fk: error: {message}", file=sys.stderr)
         return 2
     if args.json:
         print(json.dumps(dict(zip(OUTPUTS, map(float, pose), strict=True))))

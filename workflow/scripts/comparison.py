@@ -25,7 +25,7 @@ def main(sm) -> None:
         doc = yaml.safe_load(fh)
     published = pd.read_csv(sm.input.published)
     table = comparison.compare(published, doc["specs"], sm.params.config, run_dir=".")
-    table.to_csv(sm.output.csv, index=False, lineterminator="\n")
+    files.write_csv(table, sm.output.csv)
     counts = comparison.summary(table)
     gaps = comparison.biggest_differences(table, k=6)
     claims = table[table["id"].str.startswith("claim_")]

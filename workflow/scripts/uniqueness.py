@@ -112,7 +112,7 @@ def main(sm) -> None:
         progress=lambda it: tqdm(it, total=count, file=sys.stderr, desc="uniqueness",
                                  mininterval=10))
     table.insert(1, "sample_id", dataset.sample_ids(frame)[chosen])
-    table.to_parquet(sm.output.sets, index=False)
+    files.write_parquet(table, sm.output.sets)
     summary = uniqueness.summarise_uniqueness(table, settings)
     files.write_table(summary, sm.output.csv, md_path=sm.output.md,
                    title="Uniqueness of the lowest equilibrium (claim C3)",

@@ -79,7 +79,7 @@ def main(sm) -> None:
                        | ~(errors["position_error_m"] <= pos_tol)
                        | ~(errors["tension_error_n"] <= frac * robot.weight))
     errors["kept"] = kept[rows]
-    errors.to_parquet(sm.output.samples, index=False)
+    files.write_parquet(errors, sm.output.samples)
     table = summary(errors, {"all converged": np.ones(len(errors), bool),
                              "kept (angles within limit)": errors["kept"].to_numpy()},
                     robot.weight, pos_tol, frac)

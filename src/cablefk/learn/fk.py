@@ -257,16 +257,29 @@ class FKModel:
                 "models": [m.to_dict() for m in self.models]}
 
     @classmethod
-    def from_dict(cls, data: Mapping[str, Any]) -> FKModel:
-        """Rebuild a model from :meth:`to_dict` output."""
-        if not isinstance(data, Mapping) or data.get("format") != FORMAT:
-            raise ValueError(f"data: not an FK model file (expected format {FORMAT!r})")
-        robot = None if data["robot"] is None else Robot(**data["robot"])
-        models = [LoLiMoTRegressor.from_dict(m) for m in data["models"]]
-        model = cls([m.n_neurons_ for m in models], data["features"], robot,
-                    label=data.get("label", ""), **data["regressor_params"])
-        model._n_lengths = int(data["n_lengths"])
-        model._set_models(models)
+    def from_dict(cls, data: Mapping[str, Any], source: str = "data") -> FKModel:
+        """Rebuild a model from :meth:`to_dict` output.
+
+        Raises:
+            ValueError: starting with ``source`` (e.g. the file name) and saying what is wrong:
+                not a model, another format version, a missing or malformed part, an input
+                scale of zero (every prediction would be NaN).
+        """
+        _check_model_file(data, source)
+        try:
+            robot = None if data["robot"] is None else Robot(**data["robot"])
+        except (TypeError, ValueError) as exc:
+            raise ValueError(f"{source}: malformed part 'robot' ({exc})") from None
+        models = [_regressor_from_dict(m, j, source) for j, m in enumerate(data["models"])]
+        try:
+            model = cls([m.n_neurons_ for m in models], data["features"], robot,
+                        label=str(data.get("label", "")), **data["regressor_params"])
+            model._n_lengths = int(data["n_lengths"])
+            model._set_models(models)
+        except (TypeError, ValueError, KeyError) as exc:
+            raise ValueError(f"{source}: malformed model parts 'features', 'n_lengths' or "
+                             f"'regressor_params' ({exc}); write the model again with "
+                             "FKModel.save") from None
         return model
 
     def save(self, path: str | Path) -> None:
@@ -275,11 +288,62 @@ class FKModel:
 
     @classmethod
     def load(cls, path: str | Path) -> FKModel:
-        """Read a model written by :meth:`save`."""
+        """Read a model written by :meth:`save`; a ValueError names the file and the fault."""
         path = Path(path)
         if not path.is_file():
             raise ValueError(f"path: no FK model file at {path}")
-        return cls.from_dict(json.loads(path.read_text()))
+        try:
+            data = json.loads(path.read_text())
+        except UnicodeDecodeError:
+            raise ValueError(f"{path}: not an FK model file (not a text file)") from None
+        except json.JSONDecodeError as exc:
+            raise ValueError(f"{path}: not valid JSON ({exc.msg} at line {exc.lineno} column "
+                             f"{exc.colno}): the file is truncated or not an FK model; write it "
+                             "again (FKModel.save, or rerun the rule that made it)") from None
+        return cls.from_dict(data, source=str(path))
+
+
+#: Keys every model file holds besides ``format`` (``label`` is optional).
+MODEL_FILE_KEYS = ("features", "n_lengths", "robot", "regressor_params", "models")
+
+
+def _check_model_file(data: Any, source: str) -> None:
+    """Refuse what is not a whole FK model file of this :data:`FORMAT` (see from_dict)."""
+    if not isinstance(data, Mapping) or "format" not in data:
+        raise ValueError(f"{source}: not an FK model file (no 'format' key; expected a JSON "
+                         f"object with format {FORMAT!r}, written by FKModel.save)")
+    if data["format"] != FORMAT:
+        kind = ("another format version" if str(data["format"]).startswith("cablefk.fk/")
+                else "not an FK model file")
+        raise ValueError(f"{source}: {kind}: format {data['format']!r}, this cablefk reads "
+                         f"{FORMAT!r}; train the model again with this version")
+    missing = [k for k in MODEL_FILE_KEYS if k not in data]
+    if missing:
+        raise ValueError(f"{source}: missing parts {missing} of an FK model file (damaged or "
+                         "edited); write the model again with FKModel.save")
+    if not isinstance(data["models"], list) or len(data["models"]) != len(OUTPUTS):
+        raise ValueError(f"{source}: malformed part 'models': expected a list of "
+                         f"{len(OUTPUTS)} regressors ({', '.join(OUTPUTS)})")
+
+
+def _regressor_from_dict(part: Any, j: int, source: str) -> LoLiMoTRegressor:
+    """Regressor ``j`` of a model file, its numbers checked first (finite, nonzero scale)."""
+    where = f"{source}: malformed part 'models[{j}]' (output {OUTPUTS[j]})"
+    try:
+        arrays = {name: np.asarray(part[name], dtype=float) for name in
+                  ("input_offset", "input_scale", "node_lo", "node_hi", "node_coef")}
+        bad = [name for name, arr in arrays.items() if not np.all(np.isfinite(arr))]
+        if bad:
+            raise ValueError(f"non-finite numbers in {bad}")
+        scale = arrays["input_scale"]
+        if np.any(scale == 0) or scale.shape != (int(part["n_features_in"]),):
+            raise ValueError(f"input_scale {scale.tolist()} must hold {part['n_features_in']} "
+                             "nonzero values (the inputs are divided by it)")
+        return LoLiMoTRegressor.from_dict(part)
+    except (TypeError, ValueError, KeyError, AttributeError) as exc:
+        kind = {KeyError: "missing key ", ValueError: ""}.get(type(exc), f"{type(exc).__name__} ")
+        raise ValueError(f"{where}: {kind}{exc}; write the model again with FKModel.save"
+                         ) from None
 
 
 # ------------------------------------------------------------------ datasets and errors

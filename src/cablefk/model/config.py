@@ -66,8 +66,10 @@ def _hint(error: jsonschema.ValidationError) -> str:
             float(value)
         except ValueError:
             return ""
-        return (f"; YAML reads {value} as a string: write the number with a decimal point "
-                f"and a signed exponent (e.g. 1.0e-10 for 1e-10)")
+        if "e" in value.lower() and "." not in value:
+            return (f"; YAML reads {value} as a string: write the number with a decimal point "
+                    "and a signed exponent (e.g. 1.0e-10 for 1e-10)")
+        return "; a quoted number is a string: remove the quotes"
     if error.validator == "type" and isinstance(value, float) and "integer" in str(
             error.validator_value):
         return "; a count is written as a whole number without a decimal point (e.g. 2, not 2.0)"

@@ -12,6 +12,8 @@ import argparse
 import re
 from pathlib import Path
 
+from cablefk.files import write_text
+
 
 def _pattern(name: str) -> re.Pattern[str]:
     return re.compile(rf"(<!-- begin:{re.escape(name)} -->\n)(.*?)(<!-- end:{re.escape(name)} -->)",
@@ -43,7 +45,7 @@ def main(argv: list[str] | None = None) -> None:
     for item in args.blocks:
         name, _, source = item.partition("=")
         text = splice(text, name, Path(source).read_text())
-    path.write_text(text)
+    write_text(text, path)  # atomic: an interrupted splice never leaves half a README
 
 
 if __name__ == "__main__":
