@@ -64,3 +64,22 @@ def test_console_script_runs(model_file):
                           text=True, timeout=60)
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.splitlines()[0].endswith("mm")
+
+
+def test_console_script_errors_are_one_line_exit_2(model_file, tmp_path):
+    path, _, _ = model_file
+    truncated = tmp_path / "truncated.json"
+    truncated.write_text(path.read_text()[:200])
+    exe = Path(sys.executable).with_name("cablefk")
+    for args in ([str(path), "-0.30", "0.31", "0.29", "0.30"], [str(truncated), "0.3"]):
+        proc = subprocess.run([str(exe), "fk", *args], capture_output=True, text=True,
+                              timeout=60)
+        assert proc.returncode == 2 and proc.stdout == ""
+        assert len(proc.stderr.strip().splitlines()) == 1 and "Traceback" not in proc.stderr
+    assert str(truncated) in proc.stderr and "truncated" in proc.stderr
+
+
+def test_negative_lengths_are_refused_on_the_fast_path(model_file, capsys):
+    path, _, lengths = model_file
+    assert main(["fk", str(path), *map(str, -lengths)]) == 2
+    assert "lengths: cable lengths must be positive" in capsys.readouterr().err

@@ -70,7 +70,11 @@ def shard_sweeps(n_sweeps: int, shards: int, shard: int) -> NDArray[np.int64]:
     """Sweep indices of shard ``shard`` of ``shards``: contiguous, sizes differing by <= 1."""
     if not 0 <= shard < shards:
         raise ValueError(f"shard: expected 0 <= shard < {shards}, got {shard}")
-    return np.array_split(np.arange(n_sweeps), shards)[shard].astype(np.int64)
+    # numpy.array_split's partition (the first n_sweeps % shards shards hold one more), in
+    # O(1): the merge asks for every shard's sweeps, and shard counts may run to thousands.
+    size, extra = divmod(n_sweeps, shards)
+    start = shard * size + min(shard, extra)
+    return np.arange(start, start + size + (shard < extra), dtype=np.int64)
 
 
 def settle_sweeps(robot: Robot, sweeps: SweepParams, sim: SimParams,
