@@ -201,3 +201,12 @@ def test_a_registered_check_runs(monkeypatch):
     checks.check("seed")(lambda cfg: [f"seed: {cfg['seed']} is unlucky; pick another"])
     with pytest.raises(config.ConfigError, match="seed: 20261213 is unlucky"):
         checks.check_config(load_repo_config())
+
+
+def test_robot_refuses_an_inertia_no_rigid_body_has():
+    cfg = copy.deepcopy(load_repo_config()["robot"])
+    cfg["inertia"] = [0.001, 0.004, 0.002]
+    with pytest.raises(ValueError, match=r"robot\.inertia: .* Iyy = 0\.004 > 0\.003"):
+        Robot.from_config(cfg)
+    cfg["inertia"] = [0.1, 0.2, 0.3]  # a flat plate: equality is a rigid body
+    assert Robot.from_config(cfg).inertia.tolist() == [0.1, 0.2, 0.3]

@@ -10,7 +10,7 @@ path, its value and the fix. It runs, in order:
    ``SweepParams.from_config``, ...), so a value a job would refuse is refused now, with the
    library's own message;
 3. the checks registered with :func:`check`, each on one concern that needs more than one key
-   (anchors against attachments, sweeps against the sample cap, the helix against the sweeps).
+   (the sweeps against the sample cap, the helix against the sweeps).
 
 A new check is one function decorated with ``@check("section", ...)`` that yields problem
 lines (``"key.path: value ...; fix"``); nothing else needs to change.
@@ -77,7 +77,8 @@ def _refused(build: Callable[[], Any]) -> Iterator[str]:
 @check("robot")
 def robot_builds(cfg: Config) -> Iterator[str]:
     """``Robot.from_config``: shapes, anchors against attachments, coincident anchors (with the
-    Table 1 erratum hint), positive finite mass, inertia and gravity."""
+    Table 1 erratum hint), positive finite mass and gravity, an inertia a rigid body can have
+    (positive moments, triangle inequality)."""
     yield from _refused(lambda: Robot.from_config(cfg["robot"]))
 
 
@@ -122,18 +123,6 @@ def emulated_builds(cfg: Config) -> Iterator[str]:
 
 
 # ------------------------------------------------------------------ checks across keys
-@check("robot")
-def inertia_is_a_rigid_body(cfg: Config) -> Iterator[str]:
-    """Principal moments obey the triangle inequality (MuJoCo refuses them otherwise)."""
-    moments = [float(v) for v in cfg["robot"]["inertia"]]
-    for k, name in enumerate(("Ixx", "Iyy", "Izz")):
-        others = sum(moments) - moments[k]
-        if moments[k] > others:
-            yield (f"robot.inertia: {moments} is not the inertia of a rigid body: {name} = "
-                   f"{moments[k]} > {others:g}, the sum of the other two; make each principal "
-                   "moment (kg m^2) at most the sum of the other two")
-
-
 @check("sweeps", "dataset")
 def sweeps_fit_the_dataset(cfg: Config) -> Iterator[str]:
     """The commanded sample count against ``dataset.max_samples``, the split sizes and the

@@ -128,6 +128,14 @@ class Robot:
             raise ValueError(f"robot.inertia: expected 3 finite values, got {self.inertia!r}")
         if np.any(inertia <= 0):
             raise ValueError(f"robot.inertia: moments must be positive, got {inertia.tolist()}")
+        excess = 2 * inertia - inertia.sum()  # a moment minus the sum of the other two
+        if np.any(excess > 1e-12 * inertia.sum()):  # rounding of an exact equality passes
+            k = int(np.argmax(excess))
+            raise ValueError(
+                f"robot.inertia: {inertia.tolist()} is not the inertia of a rigid body: "
+                f"{('Ixx', 'Iyy', 'Izz')[k]} = {inertia[k]:g} > {inertia.sum() - inertia[k]:g}, "
+                "the sum of the other two; make each principal moment (kg m^2) at most the sum "
+                "of the other two (MuJoCo refuses the model otherwise)")
         for name in ("mass", "gravity"):
             value = float(getattr(self, name))
             if not np.isfinite(value) or value <= 0:
