@@ -112,7 +112,8 @@ class Robot:
         attachments = _as_points(self.attachments, "attachments")
         if anchors.shape != attachments.shape:
             raise ValueError(
-                f"robot: {anchors.shape[0]} anchors but {attachments.shape[0]} attachments; "
+                f"robot.attachments: {anchors.shape[0]} anchors but {attachments.shape[0]} "
+                "attachments (robot.anchors); "
                 "each cable needs one of each"
             )
         gaps = np.linalg.norm(anchors[:, None, :] - anchors[None, :, :], axis=-1)
