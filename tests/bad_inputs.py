@@ -182,6 +182,8 @@ def cli_cases() -> list[Case]:
              on(_set(["models", 1, "node_coef", 0, 0], NAN))),
         Case(g, "a robot with negative mass", "'robot'", on(_set(["robot", "mass"], -1.0))),
         Case(g, "an unknown feature set", "'features'", on(_set(["features"], "magic"))),
+        Case(g, "n_lengths that does not match the robot", "'n_lengths'",
+             on(_set(["n_lengths"], 3))),
     ]
 
 

@@ -123,37 +123,64 @@ def emulated_builds(cfg: Config) -> Iterator[str]:
 
 
 # ------------------------------------------------------------------ checks across keys
-@check("sweeps", "dataset")
-def sweeps_fit_the_dataset(cfg: Config) -> Iterator[str]:
-    """The commanded sample count against ``dataset.max_samples``, the split sizes and the
-    shard count."""
+def _axis_over_cap(cfg: Config) -> str | None:
+    """An axis along which the sweeps alone plan more points than ``dataset.max_samples``.
+
+    Tested before any point is made: ``sweeps.spacing: 1e-12`` must not allocate 1e11 points.
+    """
+    sweeps, cap = cfg["sweeps"], int(cfg["dataset"]["max_samples"])
+    for k, axis in enumerate("xyz"):
+        low, high = sweeps[axis]
+        if (high - low) / float(sweeps["spacing"][k]) > cap:
+            return axis
+    return None
+
+
+def _planned(cfg: Config) -> SweepParams | None:
+    """The sweeps, or None when sweeps_build or sample_cap refuses them (reported there)."""
     try:
         params = SweepParams.from_config(cfg["sweeps"])
     except ValueError:
-        return  # reported by sweeps_build
-    ds = cfg["dataset"]
-    cap = int(ds["max_samples"])
-    sweeps = cfg["sweeps"]
-    for k, axis in enumerate("xyz"):
-        low, high = sweeps[axis]
-        if (high - low) / float(sweeps["spacing"][k]) > cap:  # before allocating the points
-            yield (f"sweeps.spacing: {sweeps['spacing']} plans more than {cap} points along "
-                   f"{axis} alone, more than dataset.max_samples = {cap}; coarsen "
-                   "sweeps.spacing, narrow the sweeps or raise dataset.max_samples")
-            return
-    count, layers = params.n_samples, params.n_sweeps
-    if count > cap:
+        return None
+    return None if _axis_over_cap(cfg) else params
+
+
+@check("sweeps", "dataset")
+def sample_cap(cfg: Config) -> Iterator[str]:
+    """The commanded sample count is at most ``dataset.max_samples``."""
+    sweeps, cap = cfg["sweeps"], int(cfg["dataset"]["max_samples"])
+    fix = "coarsen sweeps.spacing, narrow the sweeps or raise dataset.max_samples"
+    axis = _axis_over_cap(cfg)
+    params = _planned(cfg)
+    if axis:
+        yield (f"sweeps.spacing: {list(sweeps['spacing'])} plans more than {cap} points along "
+               f"{axis} alone, more than dataset.max_samples = {cap}; {fix}")
+    elif params is not None and params.n_samples > cap:
         yield (f"sweeps: x {list(sweeps['x'])}, y {list(sweeps['y'])}, z {list(sweeps['z'])} "
-               f"at spacing {list(sweeps['spacing'])} command {count} samples, more than "
-               f"dataset.max_samples = {cap}; coarsen sweeps.spacing, narrow the sweeps or raise "
-               "dataset.max_samples")
+               f"at spacing {list(sweeps['spacing'])} command {params.n_samples} samples, more "
+               f"than dataset.max_samples = {cap}; {fix}")
+
+
+@check("sweeps", "dataset")
+def split_fits_the_sweeps(cfg: Config) -> Iterator[str]:
+    """``n_train + n_test`` is at most the commanded samples (the kept ones are checked at the
+    merge, once they are settled)."""
+    params, ds = _planned(cfg), cfg["dataset"]
     need = int(ds["n_train"]) + int(ds["n_test"])
-    if need > count:
-        yield (f"dataset.n_train + dataset.n_test = {need} but the sweeps command only {count} "
-               "samples (and keep fewer); lower the split sizes or refine sweeps.spacing")
-    if not 1 <= int(ds["shards"]) <= layers:
-        yield (f"dataset.shards: {ds['shards']}, but the sweeps make {layers} layers (sweeps.z, "
-               f"sweeps.spacing[2]) and a shard holds whole layers; use 1 to {layers}")
+    if params is not None and need > params.n_samples:
+        yield (f"dataset.n_train + dataset.n_test = {need} but the sweeps command only "
+               f"{params.n_samples} samples (and keep fewer); lower the split sizes or refine "
+               "sweeps.spacing")
+
+
+@check("sweeps", "dataset")
+def shards_fit_the_layers(cfg: Config) -> Iterator[str]:
+    """``dataset.shards`` is between 1 and the number of layers (a shard holds whole layers)."""
+    params, shards = _planned(cfg), cfg["dataset"]["shards"]
+    if params is not None and not 1 <= int(shards) <= params.n_sweeps:
+        yield (f"dataset.shards: {shards}, but the sweeps make {params.n_sweeps} layers "
+               f"(sweeps.z, sweeps.spacing[2]) and a shard holds whole layers; use 1 to "
+               f"{params.n_sweeps}")
 
 
 @check("control", "sweeps")

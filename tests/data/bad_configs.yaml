@@ -112,3 +112,6 @@
 - case: Clarabel iteration limit written 200.0
   yaml: "statics: {clarabel: {max_iter: 200.0}}"
   key: statics.clarabel.max_iter
+- case: sweep spacing of 1e-12 m (1e11 points along x)
+  yaml: "sweeps: {spacing: [1.0e-12, 0.005, 0.01]}"
+  key: along x alone

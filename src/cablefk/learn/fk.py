@@ -321,6 +321,11 @@ def _check_model_file(data: Any, source: str) -> None:
     if missing:
         raise ValueError(f"{source}: missing parts {missing} of an FK model file (damaged or "
                          "edited); write the model again with FKModel.save")
+    robot = data["robot"]
+    if isinstance(robot, Mapping) and isinstance(robot.get("anchors"), list) and len(
+            robot["anchors"]) != data["n_lengths"]:
+        raise ValueError(f"{source}: malformed part 'n_lengths': {data['n_lengths']!r} lengths "
+                         f"for a robot of {len(robot['anchors'])} cables")
     if not isinstance(data["models"], list) or len(data["models"]) != len(OUTPUTS):
         raise ValueError(f"{source}: malformed part 'models': expected a list of "
                          f"{len(OUTPUTS)} regressors ({', '.join(OUTPUTS)})")
