@@ -8,7 +8,8 @@ path, its value and the fix. It runs, in order:
    keys, NaN and infinity, integers without a decimal point);
 2. every library constructor a rule script calls on a config section (``Robot.from_config``,
    ``SweepParams.from_config``, ...), so a value a job would refuse is refused now, with the
-   library's own message;
+   library's own message (not ``StaticsParams``: its module imports cvxpy, seconds at every
+   parse, and the schema already holds all of its checks);
 3. the checks registered with :func:`check`, each on one concern that needs more than one key
    (the sweeps against the sample cap, the helix against the sweeps).
 
@@ -31,7 +32,6 @@ from cablefk.data.sweeps import SweepParams
 from cablefk.model import config as _config
 from cablefk.model.robot import Robot
 from cablefk.physics.sim import SimParams
-from cablefk.physics.statics import StaticsParams
 
 Config = Mapping[str, Any]
 Check = Callable[[Config], Iterable[str]]
@@ -92,12 +92,6 @@ def sweeps_build(cfg: Config) -> Iterator[str]:
 def sim_builds(cfg: Config) -> Iterator[str]:
     """``SimParams.from_config``: e.g. the tendon time constant against the time step."""
     yield from _refused(lambda: SimParams.from_config(cfg["sim"]))
-
-
-@check("statics")
-def statics_builds(cfg: Config) -> Iterator[str]:
-    """``StaticsParams.from_config``."""
-    yield from _refused(lambda: StaticsParams.from_config(cfg["statics"]))
 
 
 @check("dataset")

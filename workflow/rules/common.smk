@@ -4,14 +4,17 @@ import os
 
 from snakemake.utils import min_version
 
-from cablefk.checks import check_config
-
 min_version("9.0")
 
 # Stops at DAG parse time, before any job (so `snakemake -n` refuses too): the schema
 # (workflow/schemas/config.schema.json), finite numbers, then the checks across keys; the
-# message names every key that is wrong, its value and the fix.
-check_config(config)
+# message names every key that is wrong, its value and the fix. Only the main process: a
+# cluster job's own snakemake parses this file again with the config already checked, and
+# the checks' imports cost a second or two per job.
+if workflow.is_main_process:
+    from cablefk.checks import check_config
+
+    check_config(config)
 
 # Every stage's rules file appends its final outputs here; `rule all` requests them all.
 ALL_TARGETS = []
