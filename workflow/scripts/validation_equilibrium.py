@@ -36,7 +36,7 @@ def main(sm) -> None:
     goals = (robot.weight, float(val["position_tol_m"]), float(val["tension_tol_fraction"]))
     errors = validation.sample_errors(dataset.sample_ids(frame)[rows], res, sim_tension,
                                       kept[rows], *goals)
-    errors.to_parquet(sm.output.samples, index=False)
+    files.write_parquet(errors, sm.output.samples)
     table = validation.summary(errors, validation.subsets(errors), *goals)
     notes = validation.notes(errors, len(frame), int(conv.sum()), int(kept.sum()),
                              val["backend"], *goals)
