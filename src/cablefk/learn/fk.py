@@ -245,6 +245,17 @@ class FKModel:
             out = fused.predict(self._transform(np.atleast_2d(arr)))
         return out[0] if arr.ndim == 1 else out
 
+    def solve(self, L: ArrayLike, threads: int | None = None) -> Any:
+        """Exact FK: :meth:`predict` refined to the lowest equilibrium of eq. 5.
+
+        Returns a :class:`cablefk.learn.exact.FKSolution` (pose, tensions, taut cables,
+        residual and a status ``"exact"``, ``"neutral"``, ``"infeasible"`` or ``"failed"``);
+        see :mod:`cablefk.learn.exact` for what each status guarantees.
+        """
+        from cablefk.learn import exact  # exact imports this module's neighbours only
+
+        return exact.solve(self, L, threads)
+
     # ----------------------------------------------------------------- storage
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready dict: feature set, robot (if needed), and the six regressors."""

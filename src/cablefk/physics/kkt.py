@@ -98,8 +98,13 @@ def _initial_tensions(g: FloatArray, taut: NDArray, weight: FloatArray) -> Float
     return np.linalg.solve(a, (gm @ weight[:, :, None]))[..., 0]
 
 
-def _newton(robot: Robot, c: FloatArray, rot: FloatArray, L: FloatArray, taut: NDArray):
+def _newton(robot: Robot, c: FloatArray, rot: FloatArray, L: FloatArray, taut: NDArray,
+            step_limit: tuple[float, float] | None = None, iters: int = _NEWTON_ITERS):
     """Newton iterations on the KKT system for fixed active sets; returns c, R, lam, ok.
+
+    ``step_limit``: optional ``(m, rad)`` largest move of the centre of mass and turn per
+    iteration; a longer Newton step is shortened (a damped Newton method, for starts far
+    from the solution). ``iters``: iteration limit.
 
     Unknowns per sample: the centre of mass ``c``, a rotation increment ``w`` (``R <- exp(w) R``)
     and the tensions ``lam``. Equations: force and torque balance, ``||a_i - c - R b_i|| = L_i``
@@ -115,7 +120,7 @@ def _newton(robot: Robot, c: FloatArray, rot: FloatArray, L: FloatArray, taut: N
     live = np.arange(m)
     idx = np.arange(n)
     scale = robot.weight / max(float(np.abs(L).max()), 1e-9)
-    for _ in range(_NEWTON_ITERS + 1):
+    for _ in range(iters + 1):
         cl, rl, laml, Ll, tl = c[live], rot[live], lam[live], L[live], taut[live]
         r, u, rho = _cable_terms(robot, cl, rl)
         g = _wrench_rows(r, u)
@@ -130,7 +135,7 @@ def _newton(robot: Robot, c: FloatArray, rot: FloatArray, L: FloatArray, taut: N
         keep = ~done & np.all(np.isfinite(res), axis=1)
         live, cl, rl, laml, tl, r, u, rho, g, res = (
             a[keep] for a in (live, cl, rl, laml, tl, r, u, rho, g, res))
-        if live.size == 0 or _ == _NEWTON_ITERS:
+        if live.size == 0 or _ == iters:
             break
         kkt = np.zeros((live.size, 6 + n, 6 + n))
         # Tiny Levenberg term: keeps directions of zero curvature (a point mass's free
@@ -143,6 +148,10 @@ def _newton(robot: Robot, c: FloatArray, rot: FloatArray, L: FloatArray, taut: N
             step = np.linalg.solve(kkt, -res[..., None])[..., 0]
         except np.linalg.LinAlgError:
             step = np.einsum("mij,mj->mi", np.linalg.pinv(kkt), -res)
+        if step_limit is not None:
+            over = np.maximum(np.linalg.norm(step[:, :3], axis=1) / step_limit[0],
+                              np.linalg.norm(step[:, 3:6], axis=1) / step_limit[1])
+            step /= np.maximum(over, 1.0)[:, None]
         c[live] = cl + step[:, :3]
         rot[live] = _expm_so3(step[:, 3:6]) @ rl
         lam[live] = laml + step[:, 6:]
@@ -176,7 +185,9 @@ def residual(robot: Robot, poses: ArrayLike, lengths: ArrayLike,
 
 
 def refine(robot: Robot, poses: ArrayLike, lengths: ArrayLike, taut: ArrayLike,
-           max_shift: float = 1e-3, max_shift_deg: float = 1.0
+           max_shift: float = 1e-3, max_shift_deg: float = 1.0,
+           step_limit: tuple[float, float] | None = None, iters: int = _NEWTON_ITERS,
+           rounds: int = _ACTIVE_SET_ROUNDS
            ) -> tuple[FloatArray, FloatArray, NDArray, NDArray, NDArray]:
     """Exact equilibria of eq. 5 near rest poses (Newton on KKT with active-set updates).
 
@@ -188,6 +199,9 @@ def refine(robot: Robot, poses: ArrayLike, lengths: ArrayLike, taut: ArrayLike,
         max_shift: largest accepted move of the centre of mass, m (the settler passes
             ``SimParams.refine_max_shift``).
         max_shift_deg: largest accepted rotation, deg (``SimParams.refine_max_shift_deg``).
+        step_limit: optional ``(m, rad)`` cap on each Newton step (damped Newton, for
+            starts millimetres and degrees away; :mod:`cablefk.learn.exact`); None: full steps.
+        iters: Newton iterations per active set; rounds: active-set rounds.
 
     Returns:
         ``(poses, tensions, taut, ok, neutral)``: refined ``(m, 6)`` poses, ``(m, n)`` tensions
@@ -207,11 +221,12 @@ def refine(robot: Robot, poses: ArrayLike, lengths: ArrayLike, taut: ArrayLike,
     ok = np.zeros(m, dtype=bool)
     todo = np.all(np.isfinite(p0), axis=1) & active.any(axis=1)
     tol_t = 1e-9 * robot.weight
-    for _ in range(_ACTIVE_SET_ROUNDS):
+    for _ in range(rounds):
         rows = np.flatnonzero(todo)
         if rows.size == 0:
             break
-        c, rot, lam, newton_ok = _newton(robot, p0[rows, :3], rot0[rows], L[rows], active[rows])
+        c, rot, lam, newton_ok = _newton(robot, p0[rows, :3], rot0[rows], L[rows], active[rows],
+                                       step_limit, iters)
         r, u, rho = _cable_terms(robot, c, rot)
         drop = active[rows] & (lam < -tol_t)
         add = ~active[rows] & (rho > L[rows] + 1e-10)

@@ -1,0 +1,242 @@
+"""Exact FK: a learned pose estimate refined to the lowest equilibrium of eq. 5.
+
+The learned FK (:class:`cablefk.learn.fk.FKModel`) is a regression: a fraction of a
+millimetre off on the zero-angle IK manifold it was trained on, more off it. The exact
+answer is a warm-started Newton solve away (:func:`cablefk.physics.kkt.refine`: Newton on the
+KKT conditions of eq. 5 with an active set and a second-order test). :func:`solve_exact` runs
+that refinement from a few starts per query and keeps the lowest strict local minimum.
+
+Statuses (:data:`STATUSES`):
+
+- ``"exact"``: a strict local minimum of eq. 5 (KKT residual below
+  :data:`cablefk.physics.kkt.NEWTON_TOL`, reduced Hessian positive definite), the lowest of the
+  minima reached from the starts. Guaranteed: it is an equilibrium and a strict local minimum
+  of the height; *lowest* is guaranteed only over the basins of the starts (the learned
+  estimate, the estimate's position at zero angles and the zero-angle lowest point of the
+  balls the settler starts from), which is what guards against the wrong basin. No cheap
+  certificate of global optimality exists for eq. 5 (it is not convex over orientations).
+- ``"neutral"``: the same, but the reduced Hessian is singular: the end-effector can turn
+  without raising its centre of mass (e.g. two taut diagonal cables whose attachment line
+  passes through the centre of mass). The position is exact, the angles are not set by the
+  lengths; the representative returned is the most level pose of the neutral family
+  (largest ``R[2, 2]``) that keeps every cable within its length.
+- ``"infeasible"``: the outer balls of eq. 6 (radius ``L_i + |b_i|`` about ``a_i``) do not
+  meet, so no pose satisfies the lengths (a proof, computed in closed form by
+  :func:`cablefk.physics.balls.lowest_point_in_balls`). The pose is NaN.
+- ``"failed"``: no start converged to a local minimum; the pose is the learned estimate,
+  flagged, never passed off as exact.
+
+Units SI: lengths m, poses ``[x, y, z, alpha, beta, gamma]`` in m and rad, tensions N.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from cablefk.model.robot import Robot, angles_from_rotation, check_lengths, rotation
+from cablefk.physics import kkt
+from cablefk.physics.balls import lowest_point_in_balls, outer_radii
+
+FloatArray = NDArray[np.float64]
+
+#: The statuses of an exact FK answer, in order of trust.
+STATUSES = ("exact", "neutral", "infeasible", "failed")
+#: Two minima within this height of each other (m) are tied; the earlier start wins, so the
+#: answer does not jump between statically identical poses.
+HEIGHT_TIE = 1e-9
+#: Damped Newton of the refinement: the largest move (m) and turn (rad) per iteration, the
+#: iterations per active set and the active-set rounds. Starts lie millimetres and degrees
+#: from the answer, where a full Newton step on the KKT system can overshoot into another
+#: basin; the cap is a few times the estimate's error and costs nothing near the solution.
+STEP_LIMIT = (0.005, 0.1)
+ITERS = 40
+ROUNDS = 8
+#: Bisection steps of the neutral representative (the feasible turn about the neutral axis).
+_NEUTRAL_BISECTIONS = 40
+#: A neutral direction whose translation exceeds this (m per rad of turn) is not a turn
+#: about the centre of mass; its pose is returned as found.
+_PURE_TURN = 1e-6
+
+
+@dataclasses.dataclass(frozen=True)
+class FKSolution:
+    """Answer of the exact FK for one query or a batch.
+
+    Attributes:
+        pose: ``(6,)`` or ``(m, 6)`` poses, m and rad (NaN where infeasible; the learned
+            estimate where failed).
+        tension: ``(n,)`` or ``(m, n)`` cable tensions, N (NaN unless exact or neutral).
+        taut: ``(n,)`` or ``(m, n)`` bool, cables carrying load.
+        residual: scalar or ``(m,)`` dimensionless equilibrium residual
+            (:func:`cablefk.physics.kkt.residual`; NaN unless exact or neutral).
+        status: ``str`` or ``(m,)`` array of :data:`STATUSES`.
+        estimate: ``(6,)`` or ``(m, 6)`` the learned estimate the refinement started from.
+        extrapolated: bool or ``(m,)``: the lengths lie outside the model's training domain
+            (the estimate is an extrapolation; the refinement does not care).
+    """
+
+    pose: FloatArray
+    tension: FloatArray
+    taut: NDArray[np.bool_]
+    residual: FloatArray | float
+    status: NDArray[np.str_] | str
+    estimate: FloatArray
+    extrapolated: NDArray[np.bool_] | bool
+
+    @property
+    def solved(self) -> NDArray[np.bool_] | bool:
+        """Exact or neutral: the position is the equilibrium's."""
+        ok = np.isin(np.asarray(self.status), ("exact", "neutral"))
+        return bool(ok) if ok.ndim == 0 else ok
+
+
+def _starts(robot: Robot, L: FloatArray, estimate: FloatArray) -> FloatArray:
+    """``(k, m, 6)`` start poses: the estimate, its position level, the balls' level start."""
+    level = estimate.copy()
+    level[:, 3:] = 0.0
+    balls, has = lowest_point_in_balls(robot.anchors - robot.attachments, L)
+    settler = np.zeros_like(estimate)
+    settler[:, :3] = np.where(has[:, None], balls, estimate[:, :3])
+    return np.stack([estimate, level, settler])
+
+
+def _lowest(poses: FloatArray, ok: NDArray) -> tuple[NDArray, NDArray]:
+    """Per sample ``(best start, found)``: the earliest start within :data:`HEIGHT_TIE` of
+    the lowest accepted minimum; ``poses`` ``(k, m, 6)``, ``ok`` ``(k, m)``."""
+    z = np.where(ok, poses[..., 2], np.inf)
+    z_best = z.min(axis=0)
+    return np.argmax(z <= z_best + HEIGHT_TIE, axis=0), np.isfinite(z_best)
+
+
+def solve_exact(robot: Robot, lengths: ArrayLike, estimate: ArrayLike) -> dict[str, NDArray]:
+    """Exact equilibria of ``(m, n)`` lengths from ``(m, 6)`` estimates (see module doc).
+
+    Returns:
+        dict of ``(m, ...)`` arrays: ``pose``, ``tension``, ``taut``, ``residual``, ``status``.
+    """
+    L = np.atleast_2d(check_lengths(lengths, robot.n_cables, "lengths", max_ndim=2))
+    est = np.atleast_2d(np.asarray(estimate, dtype=float))
+    if est.shape != (len(L), 6):
+        raise ValueError(f"estimate: expected shape ({len(L)}, 6), got {est.shape}")
+    m, n = L.shape
+    _, possible = lowest_point_in_balls(robot.anchors, outer_radii(robot, L))
+    est_safe = np.where(np.isfinite(est), est, 0.0)
+    starts = _starts(robot, L, est_safe)
+    k = len(starts)
+    flat = starts.reshape(k * m, 6)
+    Lk = np.tile(L, (k, 1))
+    refined, ten, taut, ok, neutral = kkt.refine(
+        robot, flat, Lk, np.ones((k * m, n), dtype=bool), max_shift=np.inf,
+        max_shift_deg=np.inf, step_limit=STEP_LIMIT, iters=ITERS, rounds=ROUNDS)
+    ok &= np.tile(possible, k)
+    best, found = _lowest(refined.reshape(k, m, 6), ok.reshape(k, m))
+    pick = best * m + np.arange(m)
+    pose, tension, taut = refined[pick], ten[pick], taut[pick]
+    neutral = neutral[pick] & found
+    if neutral.any():
+        pose[neutral] = neutral_representative(robot, pose[neutral], L[neutral],
+                                               tension[neutral], taut[neutral])
+    status = np.where(found, np.where(neutral, "neutral", "exact"),
+                      np.where(possible, "failed", "infeasible")).astype("<U10")
+    pose = np.where(found[:, None], pose, np.where(possible[:, None], est, np.nan))
+    tension = np.where(found[:, None], tension, np.nan)
+    taut = taut & found[:, None]
+    res = np.full(m, np.nan)
+    if found.any():
+        res[found] = kkt.residual(robot, pose[found], L[found], tension[found])
+    return {"pose": pose, "tension": tension, "taut": taut, "residual": res, "status": status}
+
+
+def _turn(rot: FloatArray, axis: FloatArray, theta: FloatArray) -> FloatArray:
+    """``(m, 3, 3)`` rotations turned by ``theta`` (m,) about world ``axis`` (m, 3) unit."""
+    return kkt._expm_so3(axis * theta[:, None]) @ rot
+
+
+def _feasible(robot: Robot, c: FloatArray, rot: FloatArray, L: FloatArray,
+              taut: NDArray) -> NDArray:
+    """Poses keep every cable within its length and the taut ones at it (1e-9 m)."""
+    _, _, rho = kkt._cable_terms(robot, c, rot)
+    return np.all(rho <= L + 1e-9, axis=1) & np.all(~taut | (np.abs(rho - L) <= 1e-9), axis=1)
+
+
+def neutral_representative(robot: Robot, poses: FloatArray, L: FloatArray, tension: FloatArray,
+                           taut: NDArray) -> FloatArray:
+    """The most level feasible pose of each neutral family, ``(m, 6)``.
+
+    The neutral direction (the null vector of the reduced Hessian) of a family of minima that
+    turns the EE about an axis through its centre of mass keeps the centre of mass and the
+    taut cables' attachment points fixed; the representative is the turn about that axis that
+    maximises ``R[2, 2]`` (the EE's z axis closest to vertical), clipped by bisection to the
+    turns that keep every slack cable within its length. Families of another kind keep the
+    pose found.
+    """
+    c, rot = poses[:, :3], rotation(poses[:, 3:])
+    h, vh, rank = kkt._tangent_space(robot, c, rot, tension, taut)
+    out = poses.copy()
+    for j in range(len(poses)):
+        z = vh[j, int(rank[j]):]
+        if z.size == 0:
+            continue
+        _, vec = np.linalg.eigh(z @ h[j] @ z.T)
+        d = z.T @ vec[:, 0]
+        w = np.linalg.norm(d[3:])
+        if w < 1e-12 or np.linalg.norm(d[:3]) > _PURE_TURN * w:
+            continue
+        axis = (d[3:] / w)[None]
+        v = rot[j, :, 2]
+        kv = np.cross(axis[0], v)
+        theta = np.arctan2(kv[2], v[2] - axis[0, 2] * (axis[0] @ v))
+        lo, hi = 0.0, float(theta)
+        cj, rj, Lj, tj = c[j:j + 1], rot[j:j + 1], L[j:j + 1], taut[j:j + 1]
+        if not _feasible(robot, cj, _turn(rj, axis, np.array([hi])), Lj, tj)[0]:
+            for _ in range(_NEUTRAL_BISECTIONS):
+                mid = 0.5 * (lo + hi)
+                if _feasible(robot, cj, _turn(rj, axis, np.array([mid])), Lj, tj)[0]:
+                    lo = mid
+                else:
+                    hi = mid
+            hi = lo
+        out[j, 3:] = angles_from_rotation(_turn(rj, axis, np.array([hi]))[0])
+    return out
+
+
+def _extrapolated(model, L: FloatArray) -> NDArray:
+    """``(m,)`` bool: some model input lies outside the range it was fitted on."""
+    reg = model.models[0]  # the six regressors share their inputs
+    feats = L if model._transform is None else model._transform(L)
+    lo = reg.input_offset_
+    hi = lo + np.where(reg.input_scale_ == 1.0, 0.0, reg.input_scale_)
+    tol = 1e-12 * np.maximum(np.abs(lo), 1.0)
+    return np.any((feats < lo - tol) | (feats > np.maximum(hi, lo) + tol), axis=1)
+
+
+def solve(model, lengths: ArrayLike, threads: int | None = None) -> FKSolution:
+    """Exact FK of an :class:`cablefk.learn.fk.FKModel` on its own robot (see module doc).
+
+    Args:
+        model: a fitted FK model whose file holds its robot.
+        lengths: ``(n,)`` or ``(m, n)`` cable lengths, m.
+        threads: threads of the learned estimate (``FKModel.predict``).
+
+    Returns:
+        :class:`FKSolution`; per-query fields are squeezed for ``(n,)`` lengths.
+    """
+    if model.robot is None:
+        raise ValueError("model: the FK model holds no robot, so its lengths cannot be solved "
+                         "exactly; fit it with robot=Robot(...) or load a model file saved "
+                         "with one")
+    model._check_fitted()
+    L = check_lengths(lengths, model.robot.n_cables, "lengths", max_ndim=2)
+    L2 = np.atleast_2d(L)
+    estimate = np.atleast_2d(model.predict(L2, threads))
+    out = solve_exact(model.robot, L2, estimate)
+    extra = _extrapolated(model, L2)
+    if L.ndim == 1:
+        return FKSolution(out["pose"][0], out["tension"][0], out["taut"][0],
+                          float(out["residual"][0]), str(out["status"][0]), estimate[0],
+                          bool(extra[0]))
+    return FKSolution(out["pose"], out["tension"], out["taut"], out["residual"], out["status"],
+                      estimate, extra)
