@@ -13,6 +13,7 @@ include: "workflow/rules/data.smk"
 include: "workflow/rules/train.smk"
 include: "workflow/rules/validate.smk"
 include: "workflow/rules/control.smk"
+include: "workflow/rules/exact.smk"
 
 
 rule all:

@@ -115,8 +115,13 @@ baselines:              # models the paper dismissed, on the same split (reports
 offmanifold:            # FK model on lengths off the zero-angle IK manifold (what a controller commands)
   test_samples: 2000    # perturbed test samples settled with MuJoCo, count
   length_noise_m: 0.002 # std of the Gaussian perturbation of each cable length, m
-  train_augment: false  # true: add perturbed, settled training samples to the improved model's training set (true/false)
-  train_samples: 10000  # perturbed training samples settled when train_augment is true, count
+  train_augment: true   # true: add perturbed, tilted, settled training samples to the improved model's training set, and that model is the controller's (true/false)
+  train_samples: 3000   # perturbed training samples settled when train_augment is true, count
+  train_noise_max_m: 0.01  # training samples: noise std per cable drawn per sample uniform in [0, this], m
+  train_tilt_deg: 15.0  # training samples: commanded angles uniform in +-this before IK, deg
+
+exact_fk:               # exact FK report (rule fk_exact, cablefk.learn.exact): FKModel.solve against eq. 5 multi-start
+  cases_per_domain: 100 # commanded test positions per domain (on manifold; 2, 5, 10 mm off; tilted; infeasible), each also solved by eq. 5 multi-start (~0.1 s), count
 
 validation:             # convex check of every dataset sample (rule validation_equilibrium)
   position_tol_m: 5.0e-5        # goal: SOCP and simulator rest positions within this, m (0.05 mm)

@@ -21,7 +21,7 @@ baselines:              # tiny baselines for the smoke run
 offmanifold:            # tiny off-manifold test for the smoke run
   test_samples: 10      # count
   length_noise_m: 0.002 # m
-  train_augment: false  # bool
+  train_augment: true   # bool: the smoke run exercises the augmented controller model
   train_samples: 10     # count
 statics:                # tiny eq. 5 multi-start for the smoke run
   starts: 4             # count
@@ -69,3 +69,5 @@ emulated:               # coarse chains, a 2 x 2 grid
   points_box: [[-0.03, -0.06, 0.07], [0.03, 0.06, 0.09]]  # m
   points_per_axis: [2, 2, 1]  # count
   points_settle_time: 0.5     # s
+exact_fk:               # a few exact-FK cases per domain for the smoke run
+  cases_per_domain: 4   # count

@@ -173,7 +173,7 @@ rule offmanifold_samples:
         robot=config["robot"],
         sim=config["sim"],
         n_samples=lambda wc: config["offmanifold"][f"{wc.part}_samples"],
-        length_noise_m=config["offmanifold"]["length_noise_m"],
+        offmanifold=config["offmanifold"],
         seed=config["seed"],
     resources:
         mem_mb=2000,

@@ -1,33 +1,43 @@
-"""Rule offmanifold_samples: dataset lengths perturbed off the zero-angle IK manifold, settled.
+"""Rule offmanifold_samples: commanded lengths off the zero-angle IK manifold, settled.
 
 The paper's inputs are lengths that IK at zero angles produces (a 3-D set in the length
-space); a controller commands others. Each sample takes a random kept sample of one split,
-adds seeded Gaussian noise to every cable length and settles the robot in MuJoCo.
+space); a controller commands others. Each sample takes a random kept sample of one split.
+``test``: its lengths plus seeded Gaussian noise (``offmanifold.length_noise_m``) per cable.
+``train`` (the augmentation of the controller's model): IK lengths of its commanded position at
+angles uniform in +-``offmanifold.train_tilt_deg``, plus noise whose std per sample is uniform
+in [0, ``offmanifold.train_noise_max_m``]. Then the robot is settled in MuJoCo.
 """
 
 import numpy as np
 import pandas as pd
 
-from cablefk.data.dataset import dataset_arrays
+from cablefk.data.dataset import dataset_arrays, row_mask
+from cablefk.data.offmanifold import MIN_LENGTH, commanded_lengths
 from cablefk.files import atomic_path, rule_log
 from cablefk.learn.fk import OUTPUTS
 from cablefk.model.robot import Robot
 from cablefk.physics.sim import SimParams, settle_many
 
 STAGE = {"test": 52, "train": 53}  # separate random streams for the two parts
+COMMANDED = ["commanded_x", "commanded_y", "commanded_z"]
 
-sm = snakemake  # noqa: F821
 
-
-def main() -> None:
+def main(sm) -> None:
     part = sm.wildcards.part
     robot = Robot.from_config(sm.params.robot)
-    L, P = dataset_arrays(pd.read_parquet(sm.input.dataset), part)
+    frame = pd.read_parquet(sm.input.dataset)
+    L, P = dataset_arrays(frame, part)
     count = int(sm.params.n_samples)
     rng = np.random.default_rng(np.random.SeedSequence([sm.params.seed, STAGE[part]]))
     pick = np.sort(rng.choice(len(L), size=min(count, len(L)), replace=False))
-    noise = rng.normal(0.0, float(sm.params.length_noise_m), size=(len(pick), L.shape[1]))
-    perturbed = np.maximum(L[pick] + noise, 1e-4)  # a cable length stays positive
+    off = sm.params.offmanifold
+    if part == "test":
+        noise = rng.normal(0.0, float(off["length_noise_m"]), size=(len(pick), L.shape[1]))
+        perturbed = np.maximum(L[pick] + noise, MIN_LENGTH)
+    else:
+        commanded = frame.loc[row_mask(frame, part), COMMANDED].to_numpy(dtype=float)[pick]
+        std = rng.uniform(0.0, float(off["train_noise_max_m"]), len(pick))
+        perturbed = commanded_lengths(robot, commanded, rng, std, float(off["train_tilt_deg"]))
     res = settle_many(robot, perturbed, continuation=False,
                       params=SimParams.from_config(sm.params.sim or None))
 
@@ -46,5 +56,5 @@ def main() -> None:
         df.to_parquet(tmp, index=False)
 
 
-with rule_log(sm):
-    main()
+with rule_log(snakemake):  # noqa: F821
+    main(snakemake)  # noqa: F821

@@ -24,6 +24,10 @@ def main() -> None:
     rng = np.random.default_rng(np.random.SeedSequence([sm.params.seed, STAGE]))
     out = train_models(L, poses, robot, sm.params.lolimot, rng, extra=extra)
 
+    # The augmented model is the controller's: its estimate must land in the right basin of
+    # eq. 5 off the manifold (FKModel.solve), which the on-manifold RMSE does not measure.
+    if sm.params.train_augment:
+        out["controller"] = "improved"
     out[out["controller"]].save(sm.output.controller)
     for name in ("paper", "validation", "improved", "validation_full", "improved_full"):
         out[name].save(getattr(sm.output, name))

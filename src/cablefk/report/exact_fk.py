@@ -1,0 +1,153 @@
+"""Rows of reports/fk_exact.csv and reports/performance_exact_fk.csv (the exact FK, issue 11).
+
+Every case has a reference answer from the independent eq. 5 multi-start optimiser
+(:func:`cablefk.physics.statics.lowest_equilibrium`), the learned estimate
+(``FKModel.predict``) and the exact answer (``FKModel.solve``). Errors: position distance in
+mm, angle as the rotation angle between the two orientations in deg.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+import pandas as pd
+from numpy.typing import ArrayLike, NDArray
+
+from cablefk.learn.exact import STATUSES
+from cablefk.model.robot import rotation
+
+FloatArray = NDArray[np.float64]
+
+#: An exact or neutral answer counts as right within this distance of the reference, m (1 um).
+AGREE_TOL = 1e-6
+#: An answer further than this from the reference is wrong, m (0.1 mm).
+WRONG_TOL = 1e-4
+
+
+def position_error(a: ArrayLike, b: ArrayLike) -> FloatArray:
+    """``(m,)`` distances (m) between the positions of ``(m, 6)`` poses."""
+    return np.linalg.norm(np.asarray(a, float)[:, :3] - np.asarray(b, float)[:, :3], axis=1)
+
+
+def angle_error(a: ArrayLike, b: ArrayLike) -> FloatArray:
+    """``(m,)`` rotation angles (rad) between the orientations of ``(m, 6)`` poses."""
+    ra, rb = rotation(np.asarray(a, float)[:, 3:]), rotation(np.asarray(b, float)[:, 3:])
+    cos = (np.trace(np.swapaxes(ra, 1, 2) @ rb, axis1=1, axis2=2) - 1) / 2
+    return np.arccos(np.clip(cos, -1.0, 1.0))
+
+
+def case_frame(domain: str, reference: FloatArray, ref_status: ArrayLike, estimate: FloatArray,
+               pose: FloatArray, status: ArrayLike, seconds: ArrayLike) -> pd.DataFrame:
+    """One row per case: statuses, errors of the estimate and of the exact answer, time.
+
+    Args:
+        domain: the domain's name; reference: ``(m, 6)`` eq. 5 multi-start poses (NaN where
+            it found none); ref_status: ``(m,)`` its statuses; estimate, pose: ``(m, 6)``
+            learned and exact poses; status: ``(m,)`` exact-FK statuses; seconds: ``(m,)``
+            wall time of each one-query ``solve``, s.
+    """
+    neutral = np.asarray(status) == "neutral"
+    ang = np.degrees(angle_error(pose, reference))
+    return pd.DataFrame({
+        "domain": domain, "reference_status": np.asarray(ref_status, dtype=str),
+        "status": np.asarray(status, dtype=str),
+        "learned_position_mm": 1e3 * position_error(estimate, reference),
+        "learned_angle_deg": np.degrees(angle_error(estimate, reference)),
+        "exact_position_mm": 1e3 * position_error(pose, reference),
+        # A neutral answer's angles are a representative of a family: not compared.
+        "exact_angle_deg": np.where(neutral, np.nan, ang),
+        "exact_abs_x_mm": 1e3 * np.abs(pose[:, 0] - reference[:, 0]),
+        "exact_abs_y_mm": 1e3 * np.abs(pose[:, 1] - reference[:, 1]),
+        "exact_abs_z_mm": 1e3 * np.abs(pose[:, 2] - reference[:, 2]),
+        "seconds": np.asarray(seconds, dtype=float)})
+
+
+def _stats(values: pd.Series, prefix: str) -> dict[str, float]:
+    v = values.to_numpy(dtype=float)
+    v = v[np.isfinite(v)]
+    if v.size == 0:
+        return {f"{prefix}_median": np.nan, f"{prefix}_p99": np.nan, f"{prefix}_max": np.nan}
+    return {f"{prefix}_median": float(np.median(v)), f"{prefix}_p99": float(np.percentile(v, 99)),
+            f"{prefix}_max": float(v.max())}
+
+
+def domain_row(cases: pd.DataFrame) -> dict[str, Any]:
+    """The summary row of one domain's :func:`case_frame` (shares in %, mm, deg, us)."""
+    n = len(cases)
+    solved = cases["status"].isin(["exact", "neutral"])
+    ref_ok = cases["reference_status"] == "optimal"
+    err = cases["exact_position_mm"] * 1e-3
+    row: dict[str, Any] = {"domain": str(cases["domain"].iloc[0]), "n": n,
+                           "reference_optimal_pct": 100 * float(ref_ok.mean())}
+    for s in STATUSES:
+        row[f"{s}_pct"] = 100 * float((cases["status"] == s).mean())
+    row["agree_1um_pct"] = 100 * float((solved & ref_ok & (err <= AGREE_TOL)).sum()
+                                       / max(int(ref_ok.sum()), 1))
+    row["wrong_over_0p1mm"] = int((solved & ((err > WRONG_TOL) | ~ref_ok)).sum())
+    row["infeasible_flagged_pct"] = 100 * float(
+        (cases["status"][cases["reference_status"] == "infeasible"] == "infeasible").mean()
+    ) if (cases["reference_status"] == "infeasible").any() else np.nan
+    row.update(_stats(cases.loc[ref_ok, "learned_position_mm"], "learned_position_mm"))
+    row.update(_stats(cases.loc[ref_ok, "learned_angle_deg"], "learned_angle_deg"))
+    row.update(_stats(cases.loc[ref_ok & solved, "exact_position_mm"], "exact_position_mm"))
+    row.update(_stats(cases.loc[ref_ok & solved, "exact_angle_deg"], "exact_angle_deg"))
+    axes = cases.loc[ref_ok & solved, ["exact_abs_x_mm", "exact_abs_y_mm", "exact_abs_z_mm"]]
+    row["exact_mae_xyz_mm"] = float(axes.to_numpy().mean()) if len(axes) else np.nan
+    row["median_us"] = 1e6 * float(cases["seconds"].median())
+    return row
+
+
+def overall_row(cases: pd.DataFrame) -> dict[str, Any]:
+    """:func:`domain_row` over every domain together (``domain = "all"``)."""
+    return domain_row(cases.assign(domain="all"))
+
+
+def performance_row(single_s: ArrayLike, eq5_s: ArrayLike, batch_per_s: float,
+                    backend: str, batch_threads: int) -> Mapping[str, Any]:
+    """The three speed numbers of the exact FK, measured side by side.
+
+    Args:
+        single_s: wall times (s) of one-query ``solve`` calls (every status);
+        eq5_s: wall times (s) of eq. 5 multi-start solves of the same cases;
+        batch_per_s: queries per second of one batched ``solve`` call;
+        backend: ``"c"`` or ``"numpy"``; batch_threads: threads of the batched call.
+    """
+    single_us = 1e6 * float(np.median(single_s))
+    eq5_us = 1e6 * float(np.median(eq5_s))
+    return {"method": "exact FK (FKModel.solve)", "backend": backend,
+            "single_query_us": single_us, "eq5_query_us": eq5_us,
+            "speedup_vs_eq5": eq5_us / single_us, "batch_threads": int(batch_threads),
+            "batch_per_s": float(batch_per_s)}
+
+
+def _reference_one(robot, params, task) -> tuple[FloatArray, str, float]:
+    from cablefk.physics.statics import lowest_equilibrium
+
+    lengths, seed = task
+    res = lowest_equilibrium(robot, lengths, seed=seed, params=params)
+    return res.pose, res.status, res.seconds
+
+
+def reference_equilibria(robot, lengths: ArrayLike, params, seed: int,
+                         workers: int = 1) -> tuple[FloatArray, NDArray, FloatArray]:
+    """Eq. 5 multi-start of each of ``(m, n)`` lengths, on ``workers`` processes.
+
+    Returns:
+        ``(poses (m, 6), statuses (m,), seconds (m,))``: poses NaN where none was found;
+        ``seconds`` is each solve's own wall time.
+    """
+    from concurrent.futures import ProcessPoolExecutor
+    from functools import partial
+
+    L = np.atleast_2d(np.asarray(lengths, dtype=float))
+    tasks = [(row, np.random.SeedSequence([seed, k])) for k, row in enumerate(L)]
+    run = partial(_reference_one, robot, params)
+    if workers > 1 and len(L) > 1:
+        with ProcessPoolExecutor(max_workers=workers) as pool:
+            out = list(pool.map(run, tasks, chunksize=max(1, len(L) // (4 * workers))))
+    else:
+        out = [run(t) for t in tasks]
+    return (np.array([o[0] for o in out]).reshape(len(L), 6), np.array([o[1] for o in out]),
+            np.array([o[2] for o in out]))

@@ -1,0 +1,38 @@
+"""Rule ext_fk_exact: our figure (not the paper's) of learned vs exact FK errors per domain."""
+
+import numpy as np
+import pandas as pd
+
+from cablefk.files import rule_log
+from cablefk.report import plots
+
+FLOOR_MM = 1e-9  # errors below this are drawn at it (log scale), mm
+
+
+def main(sm) -> None:
+    cases = pd.read_parquet(sm.input.cases)
+    cases = cases[cases["reference_status"] == "optimal"]
+    domains = list(dict.fromkeys(cases["domain"]))
+    fig, ax = plots.figure(figsize=(7.5, 3.8))
+    for k, name in enumerate(domains):
+        part = cases[cases["domain"] == name]
+        solved = part["status"].isin(["exact", "neutral"])
+        for shift, column, colour, rows in ((-0.17, "learned_position_mm", "0.55", part),
+                                            (0.17, "exact_position_mm", "C0", part[solved])):
+            values = np.maximum(rows[column].to_numpy(dtype=float), FLOOR_MM)
+            if values.size:
+                ax.boxplot(values, positions=[k + shift], widths=0.28, showfliers=True,
+                           patch_artist=True, boxprops={"facecolor": colour, "alpha": 0.6},
+                           medianprops={"color": "k"}, flierprops={"markersize": 2})
+    ax.set_yscale("log")
+    ax.set_xticks(range(len(domains)), domains, rotation=15)
+    ax.set_ylabel("position error vs eq. 5 multi-start (mm)")
+    ax.axhline(1e-3, color="C3", lw=0.8, ls="--", label="1 um")
+    ax.plot([], [], "s", color="0.55", label="learned estimate (FKModel.predict)")
+    ax.plot([], [], "s", color="C0", label="exact FK (FKModel.solve)")
+    ax.legend(loc="upper left", fontsize=7)
+    plots.finish(fig, sm.output[0], "Ours: learned vs exact FK per domain (not a paper figure)")
+
+
+with rule_log(snakemake):  # noqa: F821
+    main(snakemake)  # noqa: F821

@@ -1,0 +1,83 @@
+"""Rule fk_exact: the exact FK (FKModel.solve) against eq. 5 multi-start, per domain, timed.
+
+Domains (cablefk.data.offmanifold.DOMAINS): IK lengths of commanded test positions on the
+zero-angle manifold, 2 / 5 / 10 mm of Gaussian noise per cable off it, tilted commands, and
+lengths too short for any pose. The speed numbers are measured in this run, side by side.
+"""
+
+import time
+
+import numpy as np
+import pandas as pd
+
+from cablefk.data.dataset import row_mask
+from cablefk.data.offmanifold import DOMAINS, domain_lengths
+from cablefk.files import rule_log, write_table
+from cablefk.learn import kernel
+from cablefk.learn.fk import FKModel
+from cablefk.physics.statics import StaticsParams
+from cablefk.report import exact_fk
+
+STAGE = 61  # random stream of the cases
+COMMANDED = ["commanded_x", "commanded_y", "commanded_z"]
+BATCH_ROWS = 2000  # rows of the timed batched call (the cases repeated)
+
+
+def main(sm) -> None:
+    model = FKModel.load(sm.input.model)
+    robot = model.robot
+    frame = pd.read_parquet(sm.input.dataset)
+    commanded = frame.loc[row_mask(frame, "test"), COMMANDED].to_numpy(dtype=float)
+    rng = np.random.default_rng(np.random.SeedSequence([sm.params.seed, STAGE]))
+    count = min(int(sm.params.exact_fk["cases_per_domain"]), len(commanded))
+    params = StaticsParams.from_config(sm.params.statics)
+    parts, eq5_s, all_L = [], [], []
+    for k, (name, *_) in enumerate(DOMAINS):
+        L = domain_lengths(robot, commanded[rng.choice(len(commanded), count, replace=False)],
+                           name, rng)
+        ref, ref_status, ref_s = exact_fk.reference_equilibria(
+            robot, L, params, seed=sm.params.seed * 100 + k, workers=int(sm.threads))
+        eq5_s.append(ref_s[ref_status != "infeasible"])
+        seconds = []
+        for row in L:  # one query at a time, as a controller asks
+            t0 = time.perf_counter()
+            model.solve(row)
+            seconds.append(time.perf_counter() - t0)
+        sol = model.solve(L)
+        parts.append(exact_fk.case_frame(name, ref, ref_status, sol.estimate, sol.pose,
+                                         sol.status, seconds))
+        all_L.append(L)
+    cases = pd.concat(parts, ignore_index=True)
+    stack = np.vstack(all_L)
+    batch = stack[np.arange(BATCH_ROWS) % len(stack)]
+    t0 = time.perf_counter()
+    model.solve(batch)
+    batch_per_s = len(batch) / (time.perf_counter() - t0)
+    perf = exact_fk.performance_row(cases["seconds"], np.concatenate(eq5_s), batch_per_s,
+                                    kernel.BACKEND, 1)
+    table = pd.DataFrame([exact_fk.domain_row(g) for _, g in cases.groupby("domain", sort=False)]
+                         + [exact_fk.overall_row(cases)])
+    cases.to_parquet(sm.output.cases, index=False)
+    notes = f"""
+    {count} cases per domain from commanded test positions (seeded), solved by the controller's
+    FK model `{model.label}` (results/fk_model.json): `learned` is FKModel.predict, `exact`
+    FKModel.solve (cablefk.learn.exact: the estimate refined by damped Newton on the KKT
+    conditions of eq. 5 from three starts, the lowest strict minimum kept). Reference: eq. 5
+    multi-start SLSQP ({params.starts} starts, cablefk.physics.statics.lowest_equilibrium).
+    Shares in % of the domain; `agree_1um_pct`: exact or neutral answers within 1 um of the
+    reference, in % of the cases the reference solved; `wrong_over_0p1mm`: answers marked exact or
+    neutral more than 0.1 mm from the reference (or where it found none). Errors over the
+    cases the reference solved (exact errors over the answered ones; a neutral answer's angles
+    are not compared). `median_us`: one-query solve, median, backend `{kernel.BACKEND}`.
+    """
+    write_table(table, sm.output.csv, title="Exact FK against eq. 5 multi-start", notes=notes,
+                md_path=sm.output.md)
+    write_table(pd.DataFrame([perf]), sm.output.perf, title="Exact FK timing", notes=f"""
+    Measured in one run: `single_query_us` median over every case above of a one-query
+    FKModel.solve (every status); `eq5_query_us` median eq. 5 multi-start time of the same
+    feasible cases; `batch_per_s` one batched solve of {BATCH_ROWS} rows on one thread.""",
+                md_path=sm.output.perf_md)
+
+
+with rule_log(snakemake):  # noqa: F821
+    main(snakemake)  # noqa: F821
