@@ -13,7 +13,8 @@ Statuses (:data:`STATUSES`):
   minima reached from the starts. Guaranteed: it is an equilibrium and a strict local minimum
   of the height; *lowest* is guaranteed only over the basins of the starts (the learned
   estimate, the estimate's position at zero angles and the zero-angle lowest point of the
-  balls the settler starts from), which is what guards against the wrong basin. No cheap
+  balls the settler starts from, and the estimate's position at four tilts of
+  :data:`TILTED_STARTS`), which is what guards against the wrong basin. No cheap
   certificate of global optimality exists for eq. 5 (it is not convex over orientations).
 - ``"neutral"``: the same, but the reduced Hessian is singular: the end-effector can turn
   without raising its centre of mass (e.g. two taut diagonal cables whose attachment line
@@ -23,8 +24,9 @@ Statuses (:data:`STATUSES`):
 - ``"infeasible"``: the outer balls of eq. 6 (radius ``L_i + |b_i|`` about ``a_i``) do not
   meet, so no pose satisfies the lengths (a proof, computed in closed form by
   :func:`cablefk.physics.balls.lowest_point_in_balls`). The pose is NaN.
-- ``"failed"``: no start converged to a local minimum; the pose is the learned estimate,
-  flagged, never passed off as exact.
+- ``"failed"``: no start converged to a local minimum, nor the refinement of an SLSQP
+  solve of eq. 5 from the same starts (the safety net, rare and slow); the pose is the
+  learned estimate, flagged, never passed off as exact.
 
 Units SI: lengths m, poses ``[x, y, z, alpha, beta, gamma]`` in m and rad, tensions N.
 """
@@ -54,6 +56,11 @@ HEIGHT_TIE = 1e-9
 STEP_LIMIT = (0.005, 0.1)
 ITERS = 40
 ROUNDS = 8
+#: Start orientations (deg) tried at the estimate's position besides the estimate itself:
+#: a robot with attachments off the centre-of-mass plane can have two minima far apart in
+#: angle (the uneven robot of the tests: 60 deg about x vs 60 deg about y), and the estimate
+#: of a model trained near one of them lands in its basin.
+TILTED_STARTS = ((50.0, 0.0, 0.0), (-50.0, 0.0, 0.0), (0.0, 50.0, 0.0), (0.0, -50.0, 0.0))
 #: Bisection steps of the neutral representative (the feasible turn about the neutral axis).
 _NEUTRAL_BISECTIONS = 40
 #: A neutral direction whose translation exceeds this (m per rad of turn) is not a turn
@@ -94,13 +101,16 @@ class FKSolution:
 
 
 def _starts(robot: Robot, L: FloatArray, estimate: FloatArray) -> FloatArray:
-    """``(k, m, 6)`` start poses: the estimate, its position level, the balls' level start."""
+    """``(k, m, 6)`` start poses: the estimate, its position level and tilted by
+    :data:`TILTED_STARTS`, and the balls' level start of the settler."""
     level = estimate.copy()
     level[:, 3:] = 0.0
     balls, has = lowest_point_in_balls(robot.anchors - robot.attachments, L)
     settler = np.zeros_like(estimate)
     settler[:, :3] = np.where(has[:, None], balls, estimate[:, :3])
-    return np.stack([estimate, level, settler])
+    tilted = [np.c_[estimate[:, :3], np.broadcast_to(np.radians(a), (len(L), 3))]
+              for a in TILTED_STARTS]
+    return np.stack([estimate, level, settler, *tilted])
 
 
 def _lowest(poses: FloatArray, ok: NDArray) -> tuple[NDArray, NDArray]:
@@ -109,6 +119,39 @@ def _lowest(poses: FloatArray, ok: NDArray) -> tuple[NDArray, NDArray]:
     z = np.where(ok, poses[..., 2], np.inf)
     z_best = z.min(axis=0)
     return np.argmax(z <= z_best + HEIGHT_TIE, axis=0), np.isfinite(z_best)
+
+
+def _refine_lowest(robot: Robot, L: FloatArray, starts: FloatArray) -> tuple[NDArray, ...]:
+    """Refine ``(k, m, 6)`` starts of ``(m, n)`` lengths; per sample the lowest minimum.
+
+    Returns ``(pose, tension, taut, neutral, found)`` with ``(m, ...)`` arrays.
+    """
+    k, m, _ = starts.shape
+    n = L.shape[1]
+    refined, ten, taut, ok, neutral = kkt.refine(
+        robot, starts.reshape(k * m, 6), np.tile(L, (k, 1)), np.ones((k * m, n), dtype=bool),
+        max_shift=np.inf, max_shift_deg=np.inf, step_limit=STEP_LIMIT, iters=ITERS,
+        rounds=ROUNDS)
+    best, found = _lowest(refined.reshape(k, m, 6), ok.reshape(k, m))
+    pick = best * m + np.arange(m)
+    return refined[pick], ten[pick], taut[pick], neutral[pick] & found, found
+
+
+def _slsqp_starts(robot: Robot, L: FloatArray, starts: FloatArray) -> FloatArray:
+    """``(1, m, 6)`` local minima of eq. 5 by SLSQP from the same starts (NaN if none).
+
+    The safety net for the rare sample where no Newton start converged: SLSQP descends on
+    the height, so it reaches a minimum where Newton on the KKT system cycles; its answer is
+    only a start, made exact by the refinement.
+    """
+    from cablefk.physics.statics import lowest_equilibrium
+
+    out = np.full((1, len(L), 6), np.nan)
+    for j in range(len(L)):
+        res = lowest_equilibrium(robot, L[j], starts=starts[:, j])
+        if res.status == "optimal":
+            out[0, j] = res.pose
+    return out
 
 
 def solve_exact(robot: Robot, lengths: ArrayLike, estimate: ArrayLike) -> dict[str, NDArray]:
@@ -123,19 +166,22 @@ def solve_exact(robot: Robot, lengths: ArrayLike, estimate: ArrayLike) -> dict[s
         raise ValueError(f"estimate: expected shape ({len(L)}, 6), got {est.shape}")
     m, n = L.shape
     _, possible = lowest_point_in_balls(robot.anchors, outer_radii(robot, L))
-    est_safe = np.where(np.isfinite(est), est, 0.0)
-    starts = _starts(robot, L, est_safe)
-    k = len(starts)
-    flat = starts.reshape(k * m, 6)
-    Lk = np.tile(L, (k, 1))
-    refined, ten, taut, ok, neutral = kkt.refine(
-        robot, flat, Lk, np.ones((k * m, n), dtype=bool), max_shift=np.inf,
-        max_shift_deg=np.inf, step_limit=STEP_LIMIT, iters=ITERS, rounds=ROUNDS)
-    ok &= np.tile(possible, k)
-    best, found = _lowest(refined.reshape(k, m, 6), ok.reshape(k, m))
-    pick = best * m + np.arange(m)
-    pose, tension, taut = refined[pick], ten[pick], taut[pick]
-    neutral = neutral[pick] & found
+    pose, tension = np.full((m, 6), np.nan), np.full((m, n), np.nan)
+    taut, neutral, found = np.zeros((m, n), bool), np.zeros(m, bool), np.zeros(m, bool)
+    rows = np.flatnonzero(possible)
+    if rows.size:
+        starts = _starts(robot, L[rows], np.where(np.isfinite(est[rows]), est[rows], 0.0))
+        parts = _refine_lowest(robot, L[rows], starts)
+        for arr, part in zip((pose, tension, taut, neutral, found), parts, strict=True):
+            arr[rows] = part
+        lost = rows[~found[rows]]
+        if lost.size:
+            back = _slsqp_starts(robot, L[lost], starts[:, ~found[rows]])
+            again = np.all(np.isfinite(back[0]), axis=1)
+            if again.any():
+                parts = _refine_lowest(robot, L[lost[again]], back[:, again])
+                for arr, part in zip((pose, tension, taut, neutral, found), parts, strict=True):
+                    arr[lost[again]] = part
     if neutral.any():
         pose[neutral] = neutral_representative(robot, pose[neutral], L[neutral],
                                                tension[neutral], taut[neutral])
