@@ -34,6 +34,7 @@ Units SI: lengths m, poses ``[x, y, z, alpha, beta, gamma]`` in m and rad, tensi
 from __future__ import annotations
 
 import dataclasses
+import os
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -43,6 +44,15 @@ from cablefk.physics import kkt
 from cablefk.physics.balls import lowest_point_in_balls, outer_radii
 
 FloatArray = NDArray[np.float64]
+
+try:
+    from cablefk.physics import _exactfk
+except ImportError:  # built without a C compiler: the numpy path serves
+    _exactfk = None
+if os.environ.get("CABLEFK_NO_EXTENSION", "0") not in ("", "0"):
+    _exactfk = None
+#: Which path :func:`solve_exact` takes by default: ``"c"`` (compiled) or ``"numpy"``.
+BACKEND = "numpy" if _exactfk is None else "c"
 
 #: The statuses of an exact FK answer, in order of trust.
 STATUSES = ("exact", "neutral", "infeasible", "failed")
@@ -154,8 +164,16 @@ def _slsqp_starts(robot: Robot, L: FloatArray, starts: FloatArray) -> FloatArray
     return out
 
 
-def solve_exact(robot: Robot, lengths: ArrayLike, estimate: ArrayLike) -> dict[str, NDArray]:
+def solve_exact(robot: Robot, lengths: ArrayLike, estimate: ArrayLike,
+                backend: str | None = None) -> dict[str, NDArray]:
     """Exact equilibria of ``(m, n)`` lengths from ``(m, 6)`` estimates (see module doc).
+
+    Args:
+        robot: the robot; lengths: ``(m, n)`` (or ``(n,)``) cable lengths, m; estimate:
+            ``(m, 6)`` start poses (m, rad), e.g. ``FKModel.predict``.
+        backend: ``"c"`` (the compiled refinement, ``src/cablefk/physics/_exactfk.c``: the
+            same algorithm; a sample it leaves failed goes on to the numpy path and its SLSQP
+            safety net) or ``"numpy"``; default :data:`BACKEND`.
 
     Returns:
         dict of ``(m, ...)`` arrays: ``pose``, ``tension``, ``taut``, ``residual``, ``status``.
@@ -164,6 +182,46 @@ def solve_exact(robot: Robot, lengths: ArrayLike, estimate: ArrayLike) -> dict[s
     est = np.atleast_2d(np.asarray(estimate, dtype=float))
     if est.shape != (len(L), 6):
         raise ValueError(f"estimate: expected shape ({len(L)}, 6), got {est.shape}")
+    backend = BACKEND if backend is None else backend
+    if backend not in ("c", "numpy"):
+        raise ValueError(f"backend: expected 'c' or 'numpy', got {backend!r}")
+    if backend == "c":
+        if _exactfk is None:
+            raise ValueError("backend: 'c' needs the compiled extension (make venv)")
+        return _solve_c(robot, L, est)
+    return _solve_numpy(robot, L, est)
+
+
+def _c_setup(robot: Robot) -> tuple:
+    """The robot and solver constants the C refinement takes (contiguous float64)."""
+    settings = np.array([STEP_LIMIT[0], STEP_LIMIT[1], ITERS, ROUNDS, HEIGHT_TIE], dtype=float)
+    tilts = np.radians(np.asarray(TILTED_STARTS, dtype=float)).reshape(-1, 3)
+    return (np.ascontiguousarray(robot.anchors), np.ascontiguousarray(robot.attachments),
+            float(robot.weight), settings, np.ascontiguousarray(tilts))
+
+
+_CODES = np.array(STATUSES)
+
+
+def _solve_c(robot: Robot, L: FloatArray, est: FloatArray) -> dict[str, NDArray]:
+    """The compiled path; samples it leaves failed are solved again by the numpy path."""
+    m, n = L.shape
+    pose, tension, taut = np.empty((m, 6)), np.empty((m, n)), np.empty((m, n))
+    res, code = np.empty(m), np.empty(m)
+    _exactfk.solve(*_c_setup(robot), np.ascontiguousarray(L, dtype=float),
+                   np.ascontiguousarray(est, dtype=float), pose, tension, taut, res, code)
+    out = {"pose": pose, "tension": tension, "taut": taut > 0.5, "residual": res,
+           "status": _CODES[code.astype(int)].astype("<U10")}
+    failed = np.flatnonzero(out["status"] == "failed")
+    if failed.size:
+        again = _solve_numpy(robot, L[failed], est[failed])
+        for key, value in again.items():
+            out[key][failed] = value
+    return out
+
+
+def _solve_numpy(robot: Robot, L: FloatArray, est: FloatArray) -> dict[str, NDArray]:
+    """The numpy path of :func:`solve_exact` (checked inputs)."""
     m, n = L.shape
     _, possible = lowest_point_in_balls(robot.anchors, outer_radii(robot, L))
     pose, tension = np.full((m, 6), np.nan), np.full((m, n), np.nan)

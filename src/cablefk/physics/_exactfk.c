@@ -1,0 +1,716 @@
+/*
+ * cablefk.physics._exactfk: the exact FK refinement of cablefk.learn.exact in C, one sample
+ * at a time (a batch loops over samples without the GIL).
+ *
+ * It computes what the numpy path computes (cablefk.learn.exact.solve_exact without its SLSQP
+ * safety net, cablefk.physics.kkt.refine, cablefk.physics.balls.lowest_point_in_balls), in
+ * the same order with the same tolerances:
+ *
+ *   1. infeasible if the outer balls |c - a_i| <= L_i + |b_i| do not meet (closed form);
+ *   2. starts: the estimate, its position level, the zero-angle lowest point of the balls
+ *      |c - (a_i - b_i)| <= L_i, and the estimate's position at the given tilts;
+ *   3. from each start: damped Newton on the KKT conditions of eq. 5 with an active set
+ *      (drop the most negative tension, else add the most overlong slack cable), then the
+ *      second-order test on the taut cables' tangent space (one-sided Jacobi SVD of the
+ *      wrench rows, Jacobi eigenvalues of the reduced Hessian);
+ *   4. the lowest accepted minimum (ties within height_tie: the earlier start); a neutral one
+ *      is turned about its neutral axis to its most level feasible pose.
+ *
+ * A sample no start solves comes back "failed" (status 3): Python then runs the numpy path
+ * with its SLSQP safety net on it. Status codes: 0 exact, 1 neutral, 2 infeasible, 3 failed.
+ * Units SI. No robot constant lives here: Python passes the arrays.
+ */
+#define PY_SSIZE_T_CLEAN
+#include <Python.h>
+#define NPY_NO_DEPRECATED_API NPY_2_0_API_VERSION
+#include <numpy/arrayobject.h>
+
+#include <math.h>
+#include <string.h>
+
+#define MAXN 12            /* cables per robot */
+#define MAXS (MAXN + 6)    /* unknowns of the KKT system */
+#define MAXSTARTS 16
+#define NEWTON_TOL 1e-11
+#define LENGTH_TOL_SCALE 1.0
+#define BALL_TOL 1e-9
+#define SV_TOL 1e-9
+#define BISECTIONS 40
+#define PURE_TURN 1e-6
+
+typedef struct {
+    int n;
+    double a[MAXN][3], b[MAXN][3], barm[MAXN], weight;
+    double step_c, step_w, height_tie;
+    int iters, rounds, ntilt;
+    double tilt[MAXSTARTS][3];
+} Setup;
+
+/* ------------------------------------------------------------------ small linear algebra */
+static void rot_from_angles(const double *ang, double R[3][3]) {
+    double ca = cos(ang[0]), cb = cos(ang[1]), cg = cos(ang[2]);
+    double sa = sin(ang[0]), sb = sin(ang[1]), sg = sin(ang[2]);
+    R[0][0] = cg * cb; R[0][1] = cg * sb * sa - sg * ca; R[0][2] = cg * sb * ca + sg * sa;
+    R[1][0] = sg * cb; R[1][1] = sg * sb * sa + cg * ca; R[1][2] = sg * sb * ca - cg * sa;
+    R[2][0] = -sb; R[2][1] = cb * sa; R[2][2] = cb * ca;
+}
+
+static void angles_from_rot(double R[3][3], double *ang) {
+    double s = -R[2][0];
+    s = s < -1.0 ? -1.0 : (s > 1.0 ? 1.0 : s);
+    ang[1] = asin(s);
+    ang[0] = atan2(R[2][1], R[2][2]);
+    ang[2] = atan2(R[1][0], R[0][0]);
+}
+
+static void skew(const double *v, double S[3][3]) {
+    S[0][0] = 0; S[0][1] = -v[2]; S[0][2] = v[1];
+    S[1][0] = v[2]; S[1][1] = 0; S[1][2] = -v[0];
+    S[2][0] = -v[1]; S[2][1] = v[0]; S[2][2] = 0;
+}
+
+static void mat3_mul(double A[3][3], double B[3][3], double C[3][3]) {
+    double T[3][3];
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            T[i][j] = A[i][0] * B[0][j] + A[i][1] * B[1][j] + A[i][2] * B[2][j];
+    memcpy(C, T, sizeof(T));
+}
+
+/* Rodrigues, as kkt._expm_so3: E = I + a K + b K^2. */
+static void expm_so3(const double *w, double E[3][3]) {
+    double th = sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+    double K[3][3], K2[3][3], a, b;
+    skew(w, K);
+    mat3_mul(K, K, K2);
+    if (th < 1e-8) { a = 1.0; b = 0.5; }
+    else { a = sin(th) / th; b = (1 - cos(th)) / (th * th); }
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) E[i][j] = (i == j) + a * K[i][j] + b * K2[i][j];
+}
+
+static void cross(const double *x, const double *y, double *z) {
+    z[0] = x[1] * y[2] - x[2] * y[1];
+    z[1] = x[2] * y[0] - x[0] * y[2];
+    z[2] = x[0] * y[1] - x[1] * y[0];
+}
+
+/* Solve A x = y (k x k, row-major, overwritten) by Gaussian elimination, partial pivoting. */
+static int lin_solve(int k, double *A, double *y) {
+    for (int c = 0; c < k; c++) {
+        int p = c;
+        for (int r = c + 1; r < k; r++)
+            if (fabs(A[r * k + c]) > fabs(A[p * k + c])) p = r;
+        if (A[p * k + c] == 0.0 || !isfinite(A[p * k + c])) return 0;
+        if (p != c) {
+            for (int j = 0; j < k; j++) {
+                double t = A[c * k + j]; A[c * k + j] = A[p * k + j]; A[p * k + j] = t;
+            }
+            double t = y[c]; y[c] = y[p]; y[p] = t;
+        }
+        for (int r = c + 1; r < k; r++) {
+            double f = A[r * k + c] / A[c * k + c];
+            if (f == 0.0) continue;
+            for (int j = c; j < k; j++) A[r * k + j] -= f * A[c * k + j];
+            y[r] -= f * y[c];
+        }
+    }
+    for (int r = k - 1; r >= 0; r--) {
+        double s = y[r];
+        for (int j = r + 1; j < k; j++) s -= A[r * k + j] * y[j];
+        y[r] = s / A[r * k + r];
+    }
+    return 1;
+}
+
+/* Cyclic Jacobi eigen-decomposition of a symmetric k x k matrix (k <= 6): eigenvalues
+ * ascending in ev, eigenvectors as columns of V. */
+static void sym_eig(int k, double A[6][6], double ev[6], double V[6][6]) {
+    double M[6][6];
+    memcpy(M, A, sizeof(M));
+    for (int i = 0; i < 6; i++)
+        for (int j = 0; j < 6; j++) V[i][j] = (i == j);
+    for (int sweep = 0; sweep < 60; sweep++) {
+        double off = 0.0, diag = 0.0;
+        for (int i = 0; i < k; i++) {
+            diag += M[i][i] * M[i][i];
+            for (int j = i + 1; j < k; j++) off += M[i][j] * M[i][j];
+        }
+        if (off <= 1e-32 * diag || off < 1e-300) break;
+        for (int p = 0; p < k; p++)
+            for (int q = p + 1; q < k; q++) {
+                if (M[p][q] == 0.0) continue;
+                double theta = (M[q][q] - M[p][p]) / (2 * M[p][q]);
+                double t = (theta >= 0 ? 1.0 : -1.0) / (fabs(theta) + sqrt(theta * theta + 1));
+                double c = 1 / sqrt(t * t + 1), s = t * c;
+                for (int r = 0; r < k; r++) {
+                    double mp = M[r][p], mq = M[r][q];
+                    M[r][p] = c * mp - s * mq; M[r][q] = s * mp + c * mq;
+                }
+                for (int r = 0; r < k; r++) {
+                    double mp = M[p][r], mq = M[q][r];
+                    M[p][r] = c * mp - s * mq; M[q][r] = s * mp + c * mq;
+                }
+                for (int r = 0; r < k; r++) {
+                    double vp = V[r][p], vq = V[r][q];
+                    V[r][p] = c * vp - s * vq; V[r][q] = s * vp + c * vq;
+                }
+            }
+    }
+    int order[6];
+    for (int i = 0; i < k; i++) order[i] = i;
+    for (int i = 0; i < k; i++)
+        for (int j = i + 1; j < k; j++)
+            if (M[order[j]][order[j]] < M[order[i]][order[i]]) {
+                int t = order[i]; order[i] = order[j]; order[j] = t;
+            }
+    double W[6][6];
+    for (int i = 0; i < k; i++) {
+        ev[i] = M[order[i]][order[i]];
+        for (int r = 0; r < 6; r++) W[r][i] = V[r][order[i]];
+    }
+    memcpy(V, W, sizeof(W));
+}
+
+/* Right singular vectors of G (n x 6) by one-sided Jacobi: columns of V sorted by
+ * descending singular value sv. */
+static void svd_right(int n, double G[MAXN][6], double sv[6], double V[6][6]) {
+    double A[MAXN][6];
+    memcpy(A, G, sizeof(A));
+    for (int i = 0; i < 6; i++)
+        for (int j = 0; j < 6; j++) V[i][j] = (i == j);
+    double fro = 0;
+    for (int r = 0; r < n; r++)
+        for (int j = 0; j < 6; j++) fro += A[r][j] * A[r][j];
+    /* A column this small is zero to rounding: rotating it against another does nothing. */
+    double tiny = 1e-30 * fro + 1e-300;
+    for (int sweep = 0; sweep < 60; sweep++) {
+        int rotated = 0;
+        for (int p = 0; p < 6; p++)
+            for (int q = p + 1; q < 6; q++) {
+                double al = 0, be = 0, ga = 0;
+                for (int r = 0; r < n; r++) {
+                    al += A[r][p] * A[r][p]; be += A[r][q] * A[r][q]; ga += A[r][p] * A[r][q];
+                }
+                if (al <= tiny || be <= tiny || fabs(ga) <= 1e-15 * sqrt(al * be)) continue;
+                rotated = 1;
+                double zeta = (be - al) / (2 * ga);
+                double t = (zeta >= 0 ? 1.0 : -1.0) / (fabs(zeta) + sqrt(1 + zeta * zeta));
+                double c = 1 / sqrt(1 + t * t), s = c * t;
+                for (int r = 0; r < n; r++) {
+                    double x = A[r][p], y = A[r][q];
+                    A[r][p] = c * x - s * y; A[r][q] = s * x + c * y;
+                }
+                for (int r = 0; r < 6; r++) {
+                    double x = V[r][p], y = V[r][q];
+                    V[r][p] = c * x - s * y; V[r][q] = s * x + c * y;
+                }
+            }
+        if (!rotated) break;
+    }
+    double s[6];
+    int order[6];
+    for (int j = 0; j < 6; j++) {
+        double t = 0;
+        for (int r = 0; r < n; r++) t += A[r][j] * A[r][j];
+        s[j] = sqrt(t);
+        order[j] = j;
+    }
+    for (int i = 0; i < 6; i++)
+        for (int j = i + 1; j < 6; j++)
+            if (s[order[j]] > s[order[i]]) { int t = order[i]; order[i] = order[j]; order[j] = t; }
+    double W[6][6];
+    for (int i = 0; i < 6; i++) {
+        sv[i] = s[order[i]];
+        for (int r = 0; r < 6; r++) W[r][i] = V[r][order[i]];
+    }
+    memcpy(V, W, sizeof(W));
+}
+
+/* ------------------------------------------------------------------------- cable terms */
+static void cable_terms(const Setup *S, const double *c, double R[3][3], double r[][3],
+                        double u[][3], double *rho) {
+    for (int i = 0; i < S->n; i++) {
+        double d[3];
+        for (int k = 0; k < 3; k++) {
+            r[i][k] = R[k][0] * S->b[i][0] + R[k][1] * S->b[i][1] + R[k][2] * S->b[i][2];
+            d[k] = S->a[i][k] - c[k] - r[i][k];
+        }
+        rho[i] = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        for (int k = 0; k < 3; k++) u[i][k] = d[k] / rho[i];
+    }
+}
+
+static void wrench_rows(int n, double r[][3], double u[][3], double g[][6]) {
+    for (int i = 0; i < n; i++) {
+        double ru[3];
+        cross(r[i], u[i], ru);
+        for (int k = 0; k < 3; k++) { g[i][k] = u[i][k]; g[i][3 + k] = ru[k]; }
+    }
+}
+
+/* Hessian of sum_i lam_i (||a_i - c - exp(w) R b_i|| - L_i) at w = 0, as kkt. */
+static void lagrangian_hessian(int n, double r[][3], double u[][3], const double *rho,
+                               const double *lam, double H[6][6]) {
+    double P[3][3] = {{0}}, PS[3][3] = {{0}}, WW[3][3] = {{0}}, UR[3][3] = {{0}}, tr = 0;
+    for (int i = 0; i < n; i++) {
+        double p[3][3], s[3][3], ps[3][3], f = lam[i] / rho[i];
+        for (int x = 0; x < 3; x++)
+            for (int y = 0; y < 3; y++) p[x][y] = ((x == y) - u[i][x] * u[i][y]) * f;
+        skew(r[i], s);
+        mat3_mul(p, s, ps);
+        for (int x = 0; x < 3; x++)
+            for (int y = 0; y < 3; y++) {
+                P[x][y] += p[x][y];
+                PS[x][y] += ps[x][y];
+                double sps = 0;
+                for (int j = 0; j < 3; j++) sps += s[j][x] * ps[j][y];
+                WW[x][y] += sps;
+                UR[x][y] += lam[i] * u[i][x] * r[i][y];
+            }
+        tr += lam[i] * (u[i][0] * r[i][0] + u[i][1] * r[i][1] + u[i][2] * r[i][2]);
+    }
+    for (int x = 0; x < 3; x++)
+        for (int y = 0; y < 3; y++) {
+            H[x][y] = P[x][y];
+            H[x][3 + y] = -PS[x][y];
+            H[3 + y][x] = -PS[x][y];
+            H[3 + x][3 + y] = WW[x][y] - 0.5 * (UR[x][y] + UR[y][x]) + (x == y) * tr;
+        }
+}
+
+/* Least-squares tensions of the taut cables that balance the weight. */
+static void initial_tensions(const Setup *S, double g[][6], const int *taut, double *lam) {
+    int n = S->n;
+    double A[MAXN * MAXN], y[MAXN];
+    for (int i = 0; i < n; i++) {
+        for (int j = 0; j < n; j++) {
+            double s = 0;
+            if (taut[i] && taut[j])
+                for (int k = 0; k < 6; k++) s += g[i][k] * g[j][k];
+            A[i * n + j] = s + (i == j) * ((!taut[i]) + 1e-12);
+        }
+        y[i] = taut[i] ? g[i][2] * S->weight : 0.0;
+    }
+    if (!lin_solve(n, A, y)) for (int i = 0; i < n; i++) y[i] = 0.0;
+    memcpy(lam, y, n * sizeof(double));
+}
+
+/* Newton on the KKT system for a fixed active set; returns 1 when converged. */
+static int newton(const Setup *S, double *c, double R[3][3], const double *L, const int *taut,
+                  double *lam) {
+    int n = S->n, k = 6 + n;
+    double r[MAXN][3], u[MAXN][3], rho[MAXN], g[MAXN][6], Lmax = 0;
+    for (int i = 0; i < n; i++) Lmax = fabs(L[i]) > Lmax ? fabs(L[i]) : Lmax;
+    double scale = S->weight / (Lmax > 1e-9 ? Lmax : 1e-9);
+    cable_terms(S, c, R, r, u, rho);
+    wrench_rows(n, r, u, g);
+    initial_tensions(S, g, taut, lam);
+    for (int it = 0; it <= S->iters; it++) {
+        cable_terms(S, c, R, r, u, rho);
+        wrench_rows(n, r, u, g);
+        double res[MAXS], size = 0;
+        int finite = 1;
+        for (int j = 0; j < 6; j++) {
+            double s = (j == 2) ? S->weight : 0.0;
+            for (int i = 0; i < n; i++) s -= lam[i] * g[i][j];
+            res[j] = s;
+            double e = fabs(s) / S->weight;
+            size = e > size ? e : size;
+        }
+        for (int i = 0; i < n; i++) {
+            res[6 + i] = taut[i] ? rho[i] - L[i] : lam[i];
+            if (taut[i]) {
+                double e = fabs(res[6 + i]) / LENGTH_TOL_SCALE;
+                size = e > size ? e : size;
+            }
+        }
+        for (int j = 0; j < k; j++) finite &= isfinite(res[j]);
+        if (size < NEWTON_TOL && finite) return 1;
+        if (!finite || it == S->iters) return 0;
+        double H[6][6], A[MAXS * MAXS], step[MAXS];
+        lagrangian_hessian(n, r, u, rho, lam, H);
+        memset(A, 0, sizeof(double) * k * k);
+        for (int x = 0; x < 6; x++) {
+            for (int y = 0; y < 6; y++) A[x * k + y] = H[x][y] + (x == y) * 1e-10 * scale;
+            for (int i = 0; i < n; i++) A[x * k + 6 + i] = -g[i][x];
+        }
+        for (int i = 0; i < n; i++) {
+            for (int y = 0; y < 6; y++) A[(6 + i) * k + y] = taut[i] ? -g[i][y] : 0.0;
+            A[(6 + i) * k + 6 + i] = taut[i] ? 0.0 : 1.0;
+        }
+        for (int j = 0; j < k; j++) step[j] = -res[j];
+        if (!lin_solve(k, A, step)) return 0;
+        double nc = sqrt(step[0] * step[0] + step[1] * step[1] + step[2] * step[2]);
+        double nw = sqrt(step[3] * step[3] + step[4] * step[4] + step[5] * step[5]);
+        double over = nc / S->step_c > nw / S->step_w ? nc / S->step_c : nw / S->step_w;
+        if (over > 1.0)
+            for (int j = 0; j < k; j++) step[j] /= over;
+        double E[3][3];
+        for (int x = 0; x < 3; x++) c[x] += step[x];
+        expm_so3(step + 3, E);
+        mat3_mul(E, R, R);
+        for (int i = 0; i < n; i++) lam[i] += step[6 + i];
+    }
+    return 0;
+}
+
+/* Tangent space of the active cables: Hessian, right singular vectors, rank. */
+static int tangent_space(const Setup *S, const double *c, double R[3][3], const double *lam,
+                         const int *active, double H[6][6], double V[6][6]) {
+    int n = S->n;
+    double r[MAXN][3], u[MAXN][3], rho[MAXN], g[MAXN][6], sv[6];
+    cable_terms(S, c, R, r, u, rho);
+    wrench_rows(n, r, u, g);
+    for (int i = 0; i < n; i++)
+        if (!active[i]) for (int j = 0; j < 6; j++) g[i][j] = 0.0;
+    lagrangian_hessian(n, r, u, rho, lam, H);
+    svd_right(n, g, sv, V);
+    int rank = 0;
+    for (int j = 0; j < 6; j++) rank += sv[j] > SV_TOL;
+    return rank;
+}
+
+/* Reduced Hessian Z H Z^T on the null space (columns rank.. of V): its eigen-decomposition. */
+static int reduced(double H[6][6], double V[6][6], int rank, double ev[6], double Q[6][6]) {
+    int k = 6 - rank;
+    double M[6][6] = {{0}};
+    for (int p = 0; p < k; p++)
+        for (int q = 0; q < k; q++) {
+            double s = 0;
+            for (int x = 0; x < 6; x++)
+                for (int y = 0; y < 6; y++) s += V[x][rank + p] * H[x][y] * V[y][rank + q];
+            M[p][q] = s;
+        }
+    for (int p = 0; p < k; p++)
+        for (int q = p + 1; q < k; q++) M[p][q] = M[q][p] = 0.5 * (M[p][q] + M[q][p]);
+    sym_eig(k, M, ev, Q);
+    return k;
+}
+
+static void second_order(const Setup *S, const double *c, double R[3][3], const double *lam,
+                         const int *active, int *ok, int *strict) {
+    double H[6][6], V[6][6], ev[6], Q[6][6];
+    int rank = tangent_space(S, c, R, lam, active, H, V);
+    *ok = 1; *strict = 1;
+    if (rank >= 6) return;
+    int k = reduced(H, V, rank, ev, Q);
+    double big = 0;
+    for (int j = 0; j < k; j++) big = fabs(ev[j]) > big ? fabs(ev[j]) : big;
+    if (big < 1e-300) big = 1e-300;
+    *ok = ev[0] >= -1e-8 * (big > S->weight ? big : S->weight);
+    *strict = ev[0] > 1e-6 * big;
+}
+
+/* kkt.refine of one start with max_shift = inf: pose, tensions, loaded cables, ok, neutral. */
+static void refine(const Setup *S, const double *p0, const double *L, double *pose,
+                   double *ten, int *loaded, int *ok_out, int *neutral_out) {
+    int n = S->n, active[MAXN], todo = 1, ok = 0;
+    double R0[3][3], c_out[3], R_out[3][3], lam_out[MAXN], tol_t = 1e-9 * S->weight;
+    rot_from_angles(p0 + 3, R0);
+    memcpy(c_out, p0, 3 * sizeof(double));
+    memcpy(R_out, R0, sizeof(R0));
+    for (int i = 0; i < n; i++) { active[i] = 1; lam_out[i] = 0.0; }
+    for (int j = 0; j < 6; j++) todo &= isfinite(p0[j]);
+    for (int round = 0; round < S->rounds && todo; round++) {
+        double c[3], R[3][3], lam[MAXN], r[MAXN][3], u[MAXN][3], rho[MAXN];
+        memcpy(c, p0, 3 * sizeof(double));
+        memcpy(R, R0, sizeof(R0));
+        int nok = newton(S, c, R, L, active, lam);
+        cable_terms(S, c, R, r, u, rho);
+        int drop = -1, add = -1;
+        for (int i = 0; i < n; i++) {
+            if (active[i] && lam[i] < -tol_t && (drop < 0 || lam[i] < lam[drop])) drop = i;
+            if (!active[i] && rho[i] > L[i] + 1e-10 &&
+                (add < 0 || rho[i] - L[i] > rho[add] - L[add])) add = i;
+        }
+        int changed = drop >= 0 || add >= 0;
+        if (drop >= 0) active[drop] = 0;
+        else if (add >= 0) active[add] = 1;
+        if (nok && !changed) {
+            memcpy(c_out, c, sizeof(c));
+            memcpy(R_out, R, sizeof(R));
+            for (int i = 0; i < n; i++) lam_out[i] = active[i] ? (lam[i] > 0 ? lam[i] : 0.0) : 0.0;
+            ok = 1;
+            todo = 0;
+        }
+        if (!nok) todo = 0;
+        int any = 0;
+        for (int i = 0; i < n; i++) any |= active[i];
+        todo &= any;
+    }
+    int second, strict, ld[MAXN], dummy;
+    second_order(S, c_out, R_out, lam_out, active, &second, &dummy);
+    for (int i = 0; i < n; i++) ld[i] = active[i] && lam_out[i] > tol_t;
+    second_order(S, c_out, R_out, lam_out, ld, &dummy, &strict);
+    ok &= second;
+    memcpy(pose, c_out, 3 * sizeof(double));
+    angles_from_rot(R_out, pose + 3);
+    for (int i = 0; i < n; i++) {
+        loaded[i] = ld[i] && ok;
+        ten[i] = loaded[i] ? lam_out[i] : 0.0;
+    }
+    *ok_out = ok;
+    *neutral_out = !strict && ok;
+}
+
+/* ------------------------------------------------------------- lowest point in balls */
+static int inside(int n, double C[][3], const double *rad, const double *p) {
+    for (int j = 0; j < 3; j++) if (!isfinite(p[j])) return 0;
+    for (int i = 0; i < n; i++) {
+        double d0 = p[0] - C[i][0], d1 = p[1] - C[i][1], d2 = p[2] - C[i][2];
+        if (sqrt(d0 * d0 + d1 * d1 + d2 * d2) - rad[i] > BALL_TOL) return 0;
+    }
+    return 1;
+}
+
+static void consider(int n, double C[][3], const double *rad, const double *p, double *best,
+                     int *found) {
+    if (inside(n, C, rad, p) && (!*found || p[2] < best[2])) {
+        memcpy(best, p, 3 * sizeof(double));
+        *found = 1;
+    }
+}
+
+/* balls.lowest_point_in_balls for one sample: ball bottoms, circle bottoms, three-sphere
+ * points, the lowest one inside every ball (same candidate order, first lowest wins). */
+static int lowest_in_balls(int n, double C[][3], const double *rad, double *best) {
+    int found = 0;
+    double p[3];
+    for (int i = 0; i < n; i++) {
+        p[0] = C[i][0]; p[1] = C[i][1]; p[2] = C[i][2] - rad[i];
+        consider(n, C, rad, p, best, &found);
+    }
+    for (int i = 0; i < n; i++)
+        for (int j = i + 1; j < n; j++) {
+            double dv[3] = {C[j][0] - C[i][0], C[j][1] - C[i][1], C[j][2] - C[i][2]};
+            double d = sqrt(dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2]);
+            double nr[3] = {dv[0] / d, dv[1] / d, dv[2] / d};
+            double a = (d * d + rad[i] * rad[i] - rad[j] * rad[j]) / (2 * d);
+            double rho = sqrt(rad[i] * rad[i] - a * a);
+            double down[3] = {nr[0] * nr[2], nr[1] * nr[2], -1.0 + nr[2] * nr[2]};
+            double size = sqrt(down[0] * down[0] + down[1] * down[1] + down[2] * down[2]);
+            if (size > 1e-12) for (int k = 0; k < 3; k++) down[k] /= size;
+            else {
+                double h[3], e[3] = {1.0, 0.0, 0.0};
+                cross(nr, e, h);
+                double hn = sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
+                for (int k = 0; k < 3; k++) down[k] = h[k] / hn;
+            }
+            for (int k = 0; k < 3; k++) p[k] = C[i][k] + a * nr[k] + rho * down[k];
+            consider(n, C, rad, p, best, &found);
+        }
+    /* three-sphere points: every "+" point first, then every "-" point, as numpy */
+    for (int sign = 1; sign >= -1; sign -= 2)
+        for (int i = 0; i < n; i++)
+            for (int j = i + 1; j < n; j++)
+                for (int l = j + 1; l < n; l++) {
+                    double ex[3], t[3], ey[3], ez[3];
+                    for (int k = 0; k < 3; k++) { ex[k] = C[j][k] - C[i][k]; t[k] = C[l][k] - C[i][k]; }
+                    double d = sqrt(ex[0] * ex[0] + ex[1] * ex[1] + ex[2] * ex[2]);
+                    for (int k = 0; k < 3; k++) ex[k] /= d;
+                    double ii = ex[0] * t[0] + ex[1] * t[1] + ex[2] * t[2];
+                    for (int k = 0; k < 3; k++) ey[k] = t[k] - ii * ex[k];
+                    double jj = sqrt(ey[0] * ey[0] + ey[1] * ey[1] + ey[2] * ey[2]);
+                    for (int k = 0; k < 3; k++) ey[k] /= jj;
+                    cross(ex, ey, ez);
+                    double x = (rad[i] * rad[i] - rad[j] * rad[j] + d * d) / (2 * d);
+                    double y = (rad[i] * rad[i] - rad[l] * rad[l] + ii * ii + jj * jj - 2 * ii * x)
+                               / (2 * jj);
+                    double z = sqrt(rad[i] * rad[i] - x * x - y * y);
+                    for (int k = 0; k < 3; k++)
+                        p[k] = C[i][k] + x * ex[k] + y * ey[k] + sign * z * ez[k];
+                    consider(n, C, rad, p, best, &found);
+                }
+    return found;
+}
+
+/* ------------------------------------------------------------ neutral representative */
+static int feasible_turn(const Setup *S, const double *c, double R[3][3], const double *axis,
+                         double theta, const double *L, const int *taut, double Rt[3][3]) {
+    double w[3] = {axis[0] * theta, axis[1] * theta, axis[2] * theta}, E[3][3];
+    double r[MAXN][3], u[MAXN][3], rho[MAXN];
+    expm_so3(w, E);
+    mat3_mul(E, R, Rt);
+    cable_terms(S, c, Rt, r, u, rho);
+    for (int i = 0; i < S->n; i++) {
+        if (!(rho[i] <= L[i] + 1e-9)) return 0;
+        if (taut[i] && !(fabs(rho[i] - L[i]) <= 1e-9)) return 0;
+    }
+    return 1;
+}
+
+static void neutral_representative(const Setup *S, double *pose, const double *L,
+                                   const double *ten, const int *taut) {
+    double R[3][3], H[6][6], V[6][6], ev[6], Q[6][6], d[6] = {0};
+    rot_from_angles(pose + 3, R);
+    int rank = tangent_space(S, pose, R, ten, taut, H, V);
+    if (rank >= 6) return;
+    int k = reduced(H, V, rank, ev, Q);
+    for (int x = 0; x < 6; x++)
+        for (int p = 0; p < k; p++) d[x] += V[x][rank + p] * Q[p][0];
+    double w = sqrt(d[3] * d[3] + d[4] * d[4] + d[5] * d[5]);
+    double t = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    if (w < 1e-12 || t > PURE_TURN * w) return;
+    double axis[3] = {d[3] / w, d[4] / w, d[5] / w}, v[3] = {R[0][2], R[1][2], R[2][2]}, kv[3];
+    cross(axis, v, kv);
+    double av = axis[0] * v[0] + axis[1] * v[1] + axis[2] * v[2];
+    double lo = 0.0, hi = atan2(kv[2], v[2] - axis[2] * av), Rt[3][3];
+    if (!feasible_turn(S, pose, R, axis, hi, L, taut, Rt)) {
+        for (int b = 0; b < BISECTIONS; b++) {
+            double mid = 0.5 * (lo + hi);
+            if (feasible_turn(S, pose, R, axis, mid, L, taut, Rt)) lo = mid; else hi = mid;
+        }
+        hi = lo;
+    }
+    feasible_turn(S, pose, R, axis, hi, L, taut, Rt);
+    angles_from_rot(Rt, pose + 3);
+}
+
+/* kkt.residual of one pose. */
+static double residual(const Setup *S, const double *pose, const double *L, const double *t) {
+    double R[3][3], r[MAXN][3], u[MAXN][3], rho[MAXN], g[MAXN][6], net[6] = {0}, err = 0;
+    rot_from_angles(pose + 3, R);
+    cable_terms(S, pose, R, r, u, rho);
+    wrench_rows(S->n, r, u, g);
+    for (int i = 0; i < S->n; i++) {
+        for (int j = 0; j < 6; j++) net[j] += t[i] * g[i][j];
+        double e = t[i] > 0 ? fabs(rho[i] - L[i]) : (rho[i] - L[i] > 0 ? rho[i] - L[i] : 0.0);
+        err = e > err ? e : err;
+    }
+    net[2] -= S->weight;
+    double f = sqrt(net[0] * net[0] + net[1] * net[1] + net[2] * net[2]) / S->weight;
+    double m = sqrt(net[3] * net[3] + net[4] * net[4] + net[5] * net[5]) / (S->weight * 1e-3);
+    err /= 1e-3;
+    return f > m ? (f > err ? f : err) : (m > err ? m : err);
+}
+
+/* ------------------------------------------------------------------------- one sample */
+static int solve_one(const Setup *S, const double *L, const double *est, double *pose,
+                     double *ten, int *taut, double *res) {
+    int n = S->n;
+    double C[MAXN][3], rad[MAXN], pt[3];
+    for (int i = 0; i < n; i++) {
+        memcpy(C[i], S->a[i], sizeof(C[i]));
+        rad[i] = L[i] + S->barm[i];
+    }
+    for (int j = 0; j < 6; j++) pose[j] = NAN;
+    for (int i = 0; i < n; i++) { ten[i] = NAN; taut[i] = 0; }
+    *res = NAN;
+    if (!lowest_in_balls(n, C, rad, pt)) return 2;
+    double e[6], starts[MAXSTARTS + 3][6];
+    for (int j = 0; j < 6; j++) e[j] = isfinite(est[j]) ? est[j] : 0.0;
+    int k = 0;
+    memcpy(starts[k++], e, sizeof(e));
+    memcpy(starts[k], e, sizeof(e));
+    starts[k][3] = starts[k][4] = starts[k][5] = 0.0;
+    k++;
+    for (int i = 0; i < n; i++) {
+        for (int j = 0; j < 3; j++) C[i][j] = S->a[i][j] - S->b[i][j];
+        rad[i] = L[i];
+    }
+    int has = lowest_in_balls(n, C, rad, pt);
+    for (int j = 0; j < 3; j++) starts[k][j] = has ? pt[j] : e[j];
+    starts[k][3] = starts[k][4] = starts[k][5] = 0.0;
+    k++;
+    for (int t = 0; t < S->ntilt; t++, k++) {
+        memcpy(starts[k], e, 3 * sizeof(double));
+        memcpy(starts[k] + 3, S->tilt[t], 3 * sizeof(double));
+    }
+    double bp[6], bt[MAXN], zbest = INFINITY, zs[MAXSTARTS + 3];
+    double poses[MAXSTARTS + 3][6], tens[MAXSTARTS + 3][MAXN];
+    int lds[MAXSTARTS + 3][MAXN], neut[MAXSTARTS + 3], oks[MAXSTARTS + 3];
+    for (int s = 0; s < k; s++) {
+        refine(S, starts[s], L, poses[s], tens[s], lds[s], &oks[s], &neut[s]);
+        zs[s] = oks[s] ? poses[s][2] : INFINITY;
+        if (zs[s] < zbest) zbest = zs[s];
+    }
+    if (!isfinite(zbest)) {
+        for (int j = 0; j < 6; j++) pose[j] = est[j];
+        return 3;
+    }
+    int best = 0;
+    while (!(zs[best] <= zbest + S->height_tie)) best++;
+    memcpy(bp, poses[best], sizeof(bp));
+    memcpy(bt, tens[best], sizeof(double) * n);
+    if (neut[best]) neutral_representative(S, bp, L, bt, lds[best]);
+    memcpy(pose, bp, sizeof(bp));
+    for (int i = 0; i < n; i++) { ten[i] = bt[i]; taut[i] = lds[best][i]; }
+    *res = residual(S, pose, L, ten);
+    return neut[best] ? 1 : 0;
+}
+
+/* ------------------------------------------------------------------------ Python glue */
+static int get_array(PyObject *obj, int nd, const char *name, PyArrayObject **out) {
+    if (!PyArray_Check(obj) || PyArray_NDIM((PyArrayObject *)obj) != nd ||
+        PyArray_TYPE((PyArrayObject *)obj) != NPY_DOUBLE ||
+        !PyArray_IS_C_CONTIGUOUS((PyArrayObject *)obj)) {
+        PyErr_Format(PyExc_ValueError, "%s: expected a C-contiguous float64 array of %d dims",
+                     name, nd);
+        return 0;
+    }
+    *out = (PyArrayObject *)obj;
+    return 1;
+}
+
+/* solve(anchors (n,3), attachments (n,3), weight, settings (5,) [step_c, step_w, iters,
+ * rounds, height_tie], tilts (t,3) rad, L (m,n), est (m,6), pose (m,6), ten (m,n),
+ * taut (m,n) float 0/1, res (m,), status (m,) float) -> None */
+static PyObject *py_solve(PyObject *self, PyObject *args) {
+    PyObject *o[12];
+    double weight;
+    if (!PyArg_ParseTuple(args, "OOdOOOOOOOOO", &o[0], &o[1], &weight, &o[2], &o[3], &o[4],
+                          &o[5], &o[6], &o[7], &o[8], &o[9], &o[10]))
+        return NULL;
+    static const char *names[] = {"anchors", "attachments", "settings", "tilts", "lengths",
+                                  "estimate", "pose", "tension", "taut", "residual", "status"};
+    static const int dims[] = {2, 2, 1, 2, 2, 2, 2, 2, 2, 1, 1};
+    PyArrayObject *a[11];
+    for (int i = 0; i < 11; i++)
+        if (!get_array(o[i], dims[i], names[i], &a[i])) return NULL;
+    Setup S;
+    S.n = (int)PyArray_DIM(a[0], 0);
+    int m = (int)PyArray_DIM(a[4], 0);
+    if (S.n < 1 || S.n > MAXN || PyArray_DIM(a[4], 1) != S.n || PyArray_DIM(a[5], 0) != m ||
+        PyArray_DIM(a[3], 0) > MAXSTARTS || PyArray_DIM(a[2], 0) != 5) {
+        PyErr_SetString(PyExc_ValueError, "lengths: shapes do not fit the robot");
+        return NULL;
+    }
+    const double *an = PyArray_DATA(a[0]), *at = PyArray_DATA(a[1]), *st = PyArray_DATA(a[2]);
+    const double *ti = PyArray_DATA(a[3]);
+    for (int i = 0; i < S.n; i++) {
+        for (int j = 0; j < 3; j++) { S.a[i][j] = an[3 * i + j]; S.b[i][j] = at[3 * i + j]; }
+        S.barm[i] = sqrt(S.b[i][0] * S.b[i][0] + S.b[i][1] * S.b[i][1] + S.b[i][2] * S.b[i][2]);
+    }
+    S.weight = weight;
+    S.step_c = st[0]; S.step_w = st[1]; S.iters = (int)st[2]; S.rounds = (int)st[3];
+    S.height_tie = st[4];
+    S.ntilt = (int)PyArray_DIM(a[3], 0);
+    for (int t = 0; t < S.ntilt; t++)
+        for (int j = 0; j < 3; j++) S.tilt[t][j] = ti[3 * t + j];
+    const double *L = PyArray_DATA(a[4]), *est = PyArray_DATA(a[5]);
+    double *pose = PyArray_DATA(a[6]), *ten = PyArray_DATA(a[7]), *taut = PyArray_DATA(a[8]);
+    double *res = PyArray_DATA(a[9]), *status = PyArray_DATA(a[10]);
+    Py_BEGIN_ALLOW_THREADS
+    for (int s = 0; s < m; s++) {
+        int tt[MAXN];
+        status[s] = solve_one(&S, L + s * S.n, est + 6 * s, pose + 6 * s, ten + s * S.n, tt,
+                              res + s);
+        for (int i = 0; i < S.n; i++) taut[s * S.n + i] = tt[i];
+    }
+    Py_END_ALLOW_THREADS
+    Py_RETURN_NONE;
+}
+
+static PyMethodDef methods[] = {
+    {"solve", py_solve, METH_VARARGS, "Exact FK of a batch (see cablefk.learn.exact)."},
+    {NULL, NULL, 0, NULL}};
+
+static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_exactfk",
+                                    "Exact FK refinement in C (cablefk.learn.exact).", -1,
+                                    methods};
+
+PyMODINIT_FUNC PyInit__exactfk(void) {
+    import_array();
+    return PyModule_Create(&module);
+}
