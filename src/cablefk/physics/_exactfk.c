@@ -402,18 +402,26 @@ static void second_order(const Setup *S, const double *c, double R[3][3], const 
     *strict = ev[0] > 1e-6 * big;
 }
 
-/* kkt.refine of one start with max_shift = inf: pose, tensions, loaded cables, ok, neutral. */
-static void refine(const Setup *S, const double *p0, const double *L, double *pose,
-                   double *ten, int *loaded, int *ok_out, int *neutral_out) {
-    int n = S->n, active[MAXN], todo = 1, ok = 0;
-    double R0[3][3], c_out[3], R_out[3][3], lam_out[MAXN], tol_t = 1e-9 * S->weight;
+/* The Newton and active-set part of kkt.refine for one start (max_shift = inf); kkt says
+ * whether a KKT point was reached; c, R, lam, active hold it. */
+typedef struct {
+    double c[3], R[3][3], lam[MAXN];
+    int active[MAXN], kkt, tested, ok, strict;
+} Refined;
+
+static void refine_kkt(const Setup *S, const double *p0, const double *L, Refined *out) {
+    int n = S->n, todo = 1;
+    double R0[3][3], tol_t = 1e-9 * S->weight;
     rot_from_angles(p0 + 3, R0);
-    memcpy(c_out, p0, 3 * sizeof(double));
-    memcpy(R_out, R0, sizeof(R0));
-    for (int i = 0; i < n; i++) { active[i] = 1; lam_out[i] = 0.0; }
+    memcpy(out->c, p0, 3 * sizeof(double));
+    memcpy(out->R, R0, sizeof(R0));
+    out->kkt = out->tested = out->ok = 0;
+    out->strict = 1;
+    for (int i = 0; i < n; i++) { out->active[i] = 1; out->lam[i] = 0.0; }
     for (int j = 0; j < 6; j++) todo &= isfinite(p0[j]);
     for (int round = 0; round < S->rounds && todo; round++) {
         double c[3], R[3][3], lam[MAXN], r[MAXN][3], u[MAXN][3], rho[MAXN];
+        int *active = out->active;
         memcpy(c, p0, 3 * sizeof(double));
         memcpy(R, R0, sizeof(R0));
         int nok = newton(S, c, R, L, active, lam);
@@ -428,10 +436,11 @@ static void refine(const Setup *S, const double *p0, const double *L, double *po
         if (drop >= 0) active[drop] = 0;
         else if (add >= 0) active[add] = 1;
         if (nok && !changed) {
-            memcpy(c_out, c, sizeof(c));
-            memcpy(R_out, R, sizeof(R));
-            for (int i = 0; i < n; i++) lam_out[i] = active[i] ? (lam[i] > 0 ? lam[i] : 0.0) : 0.0;
-            ok = 1;
+            memcpy(out->c, c, sizeof(c));
+            memcpy(out->R, R, sizeof(R));
+            for (int i = 0; i < n; i++)
+                out->lam[i] = active[i] ? (lam[i] > 0 ? lam[i] : 0.0) : 0.0;
+            out->kkt = 1;
             todo = 0;
         }
         if (!nok) todo = 0;
@@ -439,19 +448,22 @@ static void refine(const Setup *S, const double *p0, const double *L, double *po
         for (int i = 0; i < n; i++) any |= active[i];
         todo &= any;
     }
-    int second, strict, ld[MAXN], dummy;
-    second_order(S, c_out, R_out, lam_out, active, &second, &dummy);
-    for (int i = 0; i < n; i++) ld[i] = active[i] && lam_out[i] > tol_t;
-    second_order(S, c_out, R_out, lam_out, ld, &dummy, &strict);
-    ok &= second;
-    memcpy(pose, c_out, 3 * sizeof(double));
-    angles_from_rot(R_out, pose + 3);
-    for (int i = 0; i < n; i++) {
-        loaded[i] = ld[i] && ok;
-        ten[i] = loaded[i] ? lam_out[i] : 0.0;
+}
+
+/* The second-order part of kkt.refine, run only on the KKT points that could be chosen. */
+static int accepted(const Setup *S, Refined *f) {
+    if (!f->kkt) return 0;
+    if (!f->tested) {
+        int second, strict, ld[MAXN], dummy;
+        double tol_t = 1e-9 * S->weight;
+        second_order(S, f->c, f->R, f->lam, f->active, &second, &dummy);
+        for (int i = 0; i < S->n; i++) ld[i] = f->active[i] && f->lam[i] > tol_t;
+        second_order(S, f->c, f->R, f->lam, ld, &dummy, &strict);
+        f->ok = second;
+        f->strict = strict;
+        f->tested = 1;
     }
-    *ok_out = ok;
-    *neutral_out = !strict && ok;
+    return f->ok;
 }
 
 /* ------------------------------------------------------------- lowest point in balls */
@@ -617,27 +629,45 @@ static int solve_one(const Setup *S, const double *L, const double *est, double 
         memcpy(starts[k], e, 3 * sizeof(double));
         memcpy(starts[k] + 3, S->tilt[t], 3 * sizeof(double));
     }
-    double bp[6], bt[MAXN], zbest = INFINITY, zs[MAXSTARTS + 3];
-    double poses[MAXSTARTS + 3][6], tens[MAXSTARTS + 3][MAXN];
-    int lds[MAXSTARTS + 3][MAXN], neut[MAXSTARTS + 3], oks[MAXSTARTS + 3];
+    /* The lowest accepted minimum, ties to the earlier start (as _lowest): the second-order
+     * test runs lazily, lowest KKT point first, so most starts never need it. */
+    Refined f[MAXSTARTS + 3];
+    int order[MAXSTARTS + 3];
     for (int s = 0; s < k; s++) {
-        refine(S, starts[s], L, poses[s], tens[s], lds[s], &oks[s], &neut[s]);
-        zs[s] = oks[s] ? poses[s][2] : INFINITY;
-        if (zs[s] < zbest) zbest = zs[s];
+        refine_kkt(S, starts[s], L, &f[s]);
+        order[s] = s;
     }
+    for (int i = 0; i < k; i++)
+        for (int j = i + 1; j < k; j++) {
+            double zi = f[order[i]].kkt ? f[order[i]].c[2] : INFINITY;
+            double zj = f[order[j]].kkt ? f[order[j]].c[2] : INFINITY;
+            if (zj < zi || (zj == zi && order[j] < order[i])) {
+                int t = order[i]; order[i] = order[j]; order[j] = t;
+            }
+        }
+    double zbest = INFINITY;
+    for (int i = 0; i < k && f[order[i]].kkt; i++)
+        if (accepted(S, &f[order[i]])) { zbest = f[order[i]].c[2]; break; }
     if (!isfinite(zbest)) {
         for (int j = 0; j < 6; j++) pose[j] = est[j];
         return 3;
     }
-    int best = 0;
-    while (!(zs[best] <= zbest + S->height_tie)) best++;
-    memcpy(bp, poses[best], sizeof(bp));
-    memcpy(bt, tens[best], sizeof(double) * n);
-    if (neut[best]) neutral_representative(S, bp, L, bt, lds[best]);
-    memcpy(pose, bp, sizeof(bp));
-    for (int i = 0; i < n; i++) { ten[i] = bt[i]; taut[i] = lds[best][i]; }
+    int best = -1;
+    for (int s = 0; s < k && best < 0; s++)
+        if (f[s].kkt && f[s].c[2] <= zbest + S->height_tie && accepted(S, &f[s])) best = s;
+    Refined *b = &f[best];
+    int neutral = !b->strict, ld[MAXN];
+    double tol_t = 1e-9 * S->weight;
+    memcpy(pose, b->c, 3 * sizeof(double));
+    angles_from_rot(b->R, pose + 3);
+    for (int i = 0; i < n; i++) {
+        ld[i] = b->active[i] && b->lam[i] > tol_t;
+        ten[i] = ld[i] ? b->lam[i] : 0.0;
+        taut[i] = ld[i];
+    }
+    if (neutral) neutral_representative(S, pose, L, ten, ld);
     *res = residual(S, pose, L, ten);
-    return neut[best] ? 1 : 0;
+    return neutral ? 1 : 0;
 }
 
 /* ------------------------------------------------------------------------ Python glue */
