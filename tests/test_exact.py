@@ -134,6 +134,24 @@ def test_estimate_in_the_wrong_basin_still_returns_the_lower_minimum():
     assert exact_fk.angle_error(out["pose"], low[None])[0] < 1e-4
 
 
+@pytest.mark.skipif(exact.BACKEND != "c", reason="the compiled extension is not built")
+@pytest.mark.parametrize("name", sorted(ROBOTS))
+def test_compiled_path_equals_the_numpy_fallback(name):
+    robot = ROBOTS[name]()
+    rng = np.random.default_rng(8)
+    pos = _positions(robot, 6, rng)
+    L = np.vstack([domain_lengths(robot, pos, d[0], rng) for d in DOMAINS])
+    est = _model(name).predict(L)
+    c, py = exact.solve_exact(robot, L, est, "c"), exact.solve_exact(robot, L, est, "numpy")
+    np.testing.assert_array_equal(c["status"], py["status"])
+    np.testing.assert_allclose(c["pose"], py["pose"], atol=1e-9, equal_nan=True)
+    np.testing.assert_allclose(c["tension"], py["tension"], atol=1e-9, equal_nan=True)
+    np.testing.assert_array_equal(c["taut"], py["taut"])
+    threaded = exact.solve_exact(robot, np.tile(L, (30, 1)), np.tile(est, (30, 1)), "c",
+                                 threads=2)
+    np.testing.assert_array_equal(threaded["pose"][:len(L)], c["pose"])
+
+
 def test_batch_equals_one_at_a_time_and_single_shapes():
     model, robot = _model("paper"), paper_robot()
     rng = np.random.default_rng(5)
@@ -150,6 +168,7 @@ def test_batch_equals_one_at_a_time_and_single_shapes():
 def test_failed_refinement_returns_the_flagged_estimate(monkeypatch):
     model, robot = _model("paper"), paper_robot()
     monkeypatch.setattr(exact, "ITERS", 0)
+    monkeypatch.setattr(exact, "GUARD_ITERS", 0)
     L = robot.ik([0.01, 0.02, 0.1, 0.1, 0.0, 0.0])
     sol = model.solve(L)
     assert sol.status == "failed" and not sol.solved

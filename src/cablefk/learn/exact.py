@@ -12,9 +12,9 @@ Statuses (:data:`STATUSES`):
   :data:`cablefk.physics.kkt.NEWTON_TOL`, reduced Hessian positive definite), the lowest of the
   minima reached from the starts. Guaranteed: it is an equilibrium and a strict local minimum
   of the height; *lowest* is guaranteed only over the basins of the starts (the learned
-  estimate, the estimate's position at zero angles and the zero-angle lowest point of the
-  balls the settler starts from, and the estimate's position at four tilts of
-  :data:`TILTED_STARTS`), which is what guards against the wrong basin. No cheap
+  estimate, the zero-angle lowest point of the balls the settler starts from, and the
+  estimate's position at the four tilts of :data:`TILTED_STARTS`), which is what guards
+  against the wrong basin. No cheap
   certificate of global optimality exists for eq. 5 (it is not convex over orientations).
 - ``"neutral"``: the same, but the reduced Hessian is singular: the end-effector can turn
   without raising its centre of mass (e.g. two taut diagonal cables whose attachment line
@@ -35,6 +35,8 @@ from __future__ import annotations
 
 import dataclasses
 import os
+import weakref
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -66,6 +68,10 @@ HEIGHT_TIE = 1e-9
 STEP_LIMIT = (0.005, 0.1)
 ITERS = 40
 ROUNDS = 8
+#: Newton iterations per active set of the guard starts (every start but the estimate).
+GUARD_ITERS = 40
+#: A cable whose length at the estimate is within this of its own (m) starts taut.
+TAUT_GUESS = np.inf
 #: Start orientations (deg) tried at the estimate's position besides the estimate itself:
 #: a robot with attachments off the centre-of-mass plane can have two minima far apart in
 #: angle (the uneven robot of the tests: 60 deg about x vs 60 deg about y), and the estimate
@@ -111,16 +117,21 @@ class FKSolution:
 
 
 def _starts(robot: Robot, L: FloatArray, estimate: FloatArray) -> FloatArray:
-    """``(k, m, 6)`` start poses: the estimate, its position level and tilted by
-    :data:`TILTED_STARTS`, and the balls' level start of the settler."""
-    level = estimate.copy()
-    level[:, 3:] = 0.0
+    """``(k, m, 6)`` start poses: the estimate, the balls' level start of the settler, and
+    the estimate's position tilted by :data:`TILTED_STARTS`."""
     balls, has = lowest_point_in_balls(robot.anchors - robot.attachments, L)
     settler = np.zeros_like(estimate)
     settler[:, :3] = np.where(has[:, None], balls, estimate[:, :3])
     tilted = [np.c_[estimate[:, :3], np.broadcast_to(np.radians(a), (len(L), 3))]
               for a in TILTED_STARTS]
-    return np.stack([estimate, level, settler, *tilted])
+    return np.stack([estimate, settler, *tilted])
+
+
+def taut_guess(robot: Robot, poses: FloatArray, L: FloatArray) -> NDArray:
+    """``(m, n)`` cables within :data:`TAUT_GUESS` of their length at ``poses`` (all where
+    none is): the first active set of the estimate's refinement."""
+    guess = robot.ik(poses) >= L - TAUT_GUESS
+    return guess | ~guess.any(axis=1, keepdims=True)
 
 
 def _lowest(poses: FloatArray, ok: NDArray) -> tuple[NDArray, NDArray]:
@@ -134,14 +145,23 @@ def _lowest(poses: FloatArray, ok: NDArray) -> tuple[NDArray, NDArray]:
 def _refine_lowest(robot: Robot, L: FloatArray, starts: FloatArray) -> tuple[NDArray, ...]:
     """Refine ``(k, m, 6)`` starts of ``(m, n)`` lengths; per sample the lowest minimum.
 
+    The first start (the estimate) begins with :func:`taut_guess` and may take :data:`ITERS`
+    Newton iterations per active set; the guards begin with every cable taut and get
+    :data:`GUARD_ITERS` (a guard that does not converge quickly is dropped).
+
     Returns ``(pose, tension, taut, neutral, found)`` with ``(m, ...)`` arrays.
     """
     k, m, _ = starts.shape
     n = L.shape[1]
-    refined, ten, taut, ok, neutral = kkt.refine(
-        robot, starts.reshape(k * m, 6), np.tile(L, (k, 1)), np.ones((k * m, n), dtype=bool),
-        max_shift=np.inf, max_shift_deg=np.inf, step_limit=STEP_LIMIT, iters=ITERS,
-        rounds=ROUNDS)
+    first = kkt.refine(robot, starts[0], L, taut_guess(robot, starts[0], L), max_shift=np.inf,
+                       max_shift_deg=np.inf, step_limit=STEP_LIMIT, iters=ITERS, rounds=ROUNDS)
+    parts = [first]
+    if k > 1:
+        parts.append(kkt.refine(
+            robot, starts[1:].reshape((k - 1) * m, 6), np.tile(L, (k - 1, 1)),
+            np.ones(((k - 1) * m, n), dtype=bool), max_shift=np.inf, max_shift_deg=np.inf,
+            step_limit=STEP_LIMIT, iters=GUARD_ITERS, rounds=ROUNDS))
+    refined, ten, taut, ok, neutral = (np.concatenate(a) for a in zip(*parts, strict=True))
     best, found = _lowest(refined.reshape(k, m, 6), ok.reshape(k, m))
     pick = best * m + np.arange(m)
     return refined[pick], ten[pick], taut[pick], neutral[pick] & found, found
@@ -165,7 +185,7 @@ def _slsqp_starts(robot: Robot, L: FloatArray, starts: FloatArray) -> FloatArray
 
 
 def solve_exact(robot: Robot, lengths: ArrayLike, estimate: ArrayLike,
-                backend: str | None = None) -> dict[str, NDArray]:
+                backend: str | None = None, threads: int = 1) -> dict[str, NDArray]:
     """Exact equilibria of ``(m, n)`` lengths from ``(m, 6)`` estimates (see module doc).
 
     Args:
@@ -174,6 +194,7 @@ def solve_exact(robot: Robot, lengths: ArrayLike, estimate: ArrayLike,
         backend: ``"c"`` (the compiled refinement, ``src/cablefk/physics/_exactfk.c``: the
             same algorithm; a sample it leaves failed goes on to the numpy path and its SLSQP
             safety net) or ``"numpy"``; default :data:`BACKEND`.
+        threads: threads of the compiled path for a batch (the numpy path uses one).
 
     Returns:
         dict of ``(m, ...)`` arrays: ``pose``, ``tension``, ``taut``, ``residual``, ``status``.
@@ -188,28 +209,57 @@ def solve_exact(robot: Robot, lengths: ArrayLike, estimate: ArrayLike,
     if backend == "c":
         if _exactfk is None:
             raise ValueError("backend: 'c' needs the compiled extension (make venv)")
-        return _solve_c(robot, L, est)
+        return _solve_c(robot, L, est, threads)
     return _solve_numpy(robot, L, est)
 
 
+_SETUPS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+#: Rows below which a batch is not split across threads.
+MIN_ROWS_PER_THREAD = 500
+
+
 def _c_setup(robot: Robot) -> tuple:
-    """The robot and solver constants the C refinement takes (contiguous float64)."""
-    settings = np.array([STEP_LIMIT[0], STEP_LIMIT[1], ITERS, ROUNDS, HEIGHT_TIE], dtype=float)
+    """The robot and solver constants the C refinement takes (contiguous float64), cached."""
+    key = (STEP_LIMIT, ITERS, ROUNDS, HEIGHT_TIE, TILTED_STARTS, GUARD_ITERS, TAUT_GUESS)
+    hit = _SETUPS.get(robot)
+    if hit is not None and hit[0] == key:
+        return hit[1]
+    settings = np.array([STEP_LIMIT[0], STEP_LIMIT[1], ITERS, ROUNDS, HEIGHT_TIE, GUARD_ITERS,
+                         TAUT_GUESS], dtype=float)
     tilts = np.radians(np.asarray(TILTED_STARTS, dtype=float)).reshape(-1, 3)
-    return (np.ascontiguousarray(robot.anchors), np.ascontiguousarray(robot.attachments),
-            float(robot.weight), settings, np.ascontiguousarray(tilts))
+    setup = (np.ascontiguousarray(robot.anchors), np.ascontiguousarray(robot.attachments),
+             float(robot.weight), settings, np.ascontiguousarray(tilts))
+    _SETUPS[robot] = (key, setup)
+    return setup
 
 
 _CODES = np.array(STATUSES)
 
 
-def _solve_c(robot: Robot, L: FloatArray, est: FloatArray) -> dict[str, NDArray]:
-    """The compiled path; samples it leaves failed are solved again by the numpy path."""
+def _solve_c(robot: Robot, L: FloatArray, est: FloatArray, threads: int = 1
+             ) -> dict[str, NDArray]:
+    """The compiled path; samples it leaves failed are solved again by the numpy path.
+
+    A batch is split into one block of rows per thread; the C loop releases the GIL, so the
+    blocks run in parallel and the result does not depend on the thread count.
+    """
     m, n = L.shape
     pose, tension, taut = np.empty((m, 6)), np.empty((m, n)), np.empty((m, n))
     res, code = np.empty(m), np.empty(m)
-    _exactfk.solve(*_c_setup(robot), np.ascontiguousarray(L, dtype=float),
-                   np.ascontiguousarray(est, dtype=float), pose, tension, taut, res, code)
+    setup = _c_setup(robot)
+    L = np.ascontiguousarray(L, dtype=float)
+    est = np.ascontiguousarray(est, dtype=float)
+    threads = max(1, min(int(threads), m // MIN_ROWS_PER_THREAD))
+    if threads == 1:
+        _exactfk.solve(*setup, L, est, pose, tension, taut, res, code)
+    else:
+        edges = np.linspace(0, m, threads + 1).round().astype(int)
+        with ThreadPoolExecutor(max_workers=threads) as pool:
+            jobs = [pool.submit(_exactfk.solve, *setup, L[a:b], est[a:b], pose[a:b],
+                                tension[a:b], taut[a:b], res[a:b], code[a:b])
+                    for a, b in zip(edges[:-1], edges[1:], strict=True)]
+            for job in jobs:
+                job.result()
     out = {"pose": pose, "tension": tension, "taut": taut > 0.5, "residual": res,
            "status": _CODES[code.astype(int)].astype("<U10")}
     failed = np.flatnonzero(out["status"] == "failed")
@@ -308,13 +358,21 @@ def neutral_representative(robot: Robot, poses: FloatArray, L: FloatArray, tensi
 
 
 def _extrapolated(model, L: FloatArray) -> NDArray:
-    """``(m,)`` bool: some model input lies outside the range it was fitted on."""
+    """``(m,)`` bool: some model input lies outside the range it was fitted on.
+
+    Feature sets that hold the lengths are checked on them (cheap, and what a user can read
+    off a command); the ``trilateration`` set on its features.
+    """
     reg = model.models[0]  # the six regressors share their inputs
-    feats = L if model._transform is None else model._transform(L)
-    lo = reg.input_offset_
-    hi = lo + np.where(reg.input_scale_ == 1.0, 0.0, reg.input_scale_)
+    lo, scale = reg.input_offset_, reg.input_scale_
+    n = L.shape[1]
+    if model.features in ("lengths", "trilateration+lengths"):
+        feats, lo, scale = L, lo[-n:], scale[-n:]
+    else:
+        feats = model._transform(L)
+    hi = lo + np.where(scale == 1.0, 0.0, scale)  # a constant input has scale 1 (lolimot)
     tol = 1e-12 * np.maximum(np.abs(lo), 1.0)
-    return np.any((feats < lo - tol) | (feats > np.maximum(hi, lo) + tol), axis=1)
+    return np.any((feats < lo - tol) | (feats > hi + tol), axis=1)
 
 
 def solve(model, lengths: ArrayLike, threads: int | None = None) -> FKSolution:
@@ -323,7 +381,8 @@ def solve(model, lengths: ArrayLike, threads: int | None = None) -> FKSolution:
     Args:
         model: a fitted FK model whose file holds its robot.
         lengths: ``(n,)`` or ``(m, n)`` cable lengths, m.
-        threads: threads of the learned estimate (``FKModel.predict``).
+        threads: threads of a batch (the learned estimate and the compiled refinement;
+            default :func:`cablefk.learn.kernel.default_threads`).
 
     Returns:
         :class:`FKSolution`; per-query fields are squeezed for ``(n,)`` lengths.
@@ -334,13 +393,16 @@ def solve(model, lengths: ArrayLike, threads: int | None = None) -> FKSolution:
                          "with one")
     model._check_fitted()
     L = check_lengths(lengths, model.robot.n_cables, "lengths", max_ndim=2)
-    L2 = np.atleast_2d(L)
-    estimate = np.atleast_2d(model.predict(L2, threads))
-    out = solve_exact(model.robot, L2, estimate)
-    extra = _extrapolated(model, L2)
     if L.ndim == 1:
+        estimate = model.predict(L)[None]
+        out = solve_exact(model.robot, L[None], estimate)
         return FKSolution(out["pose"][0], out["tension"][0], out["taut"][0],
                           float(out["residual"][0]), str(out["status"][0]), estimate[0],
-                          bool(extra[0]))
+                          bool(_extrapolated(model, L[None])[0]))
+    from cablefk.learn.kernel import default_threads
+
+    threads = default_threads() if threads is None else int(threads)
+    estimate = model.predict(L, threads)
+    out = solve_exact(model.robot, L, estimate, threads=threads)
     return FKSolution(out["pose"], out["tension"], out["taut"], out["residual"], out["status"],
-                      estimate, extra)
+                      estimate, _extrapolated(model, L))

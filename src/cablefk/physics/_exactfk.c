@@ -7,8 +7,9 @@
  * the same order with the same tolerances:
  *
  *   1. infeasible if the outer balls |c - a_i| <= L_i + |b_i| do not meet (closed form);
- *   2. starts: the estimate, its position level, the zero-angle lowest point of the balls
- *      |c - (a_i - b_i)| <= L_i, and the estimate's position at the given tilts;
+ *   2. starts: the estimate (first active set: the cables near their length there), the
+ *      zero-angle lowest point of the balls |c - (a_i - b_i)| <= L_i, and the estimate's
+ *      position at the given tilts (these guards start all taut, fewer iterations);
  *   3. from each start: damped Newton on the KKT conditions of eq. 5 with an active set
  *      (drop the most negative tension, else add the most overlong slack cable), then the
  *      second-order test on the taut cables' tangent space (one-sided Jacobi SVD of the
@@ -41,8 +42,8 @@
 typedef struct {
     int n;
     double a[MAXN][3], b[MAXN][3], barm[MAXN], weight;
-    double step_c, step_w, height_tie;
-    int iters, rounds, ntilt;
+    double step_c, step_w, height_tie, taut_guess;
+    int iters, rounds, ntilt, guard_iters;
     double tilt[MAXSTARTS][3];
 } Setup;
 
@@ -298,7 +299,7 @@ static void initial_tensions(const Setup *S, double g[][6], const int *taut, dou
 
 /* Newton on the KKT system for a fixed active set; returns 1 when converged. */
 static int newton(const Setup *S, double *c, double R[3][3], const double *L, const int *taut,
-                  double *lam) {
+                  double *lam, int iters) {
     int n = S->n, k = 6 + n;
     double r[MAXN][3], u[MAXN][3], rho[MAXN], g[MAXN][6], Lmax = 0;
     for (int i = 0; i < n; i++) Lmax = fabs(L[i]) > Lmax ? fabs(L[i]) : Lmax;
@@ -306,7 +307,7 @@ static int newton(const Setup *S, double *c, double R[3][3], const double *L, co
     cable_terms(S, c, R, r, u, rho);
     wrench_rows(n, r, u, g);
     initial_tensions(S, g, taut, lam);
-    for (int it = 0; it <= S->iters; it++) {
+    for (int it = 0; it <= iters; it++) {
         cable_terms(S, c, R, r, u, rho);
         wrench_rows(n, r, u, g);
         double res[MAXS], size = 0;
@@ -327,7 +328,7 @@ static int newton(const Setup *S, double *c, double R[3][3], const double *L, co
         }
         for (int j = 0; j < k; j++) finite &= isfinite(res[j]);
         if (size < NEWTON_TOL && finite) return 1;
-        if (!finite || it == S->iters) return 0;
+        if (!finite || it == iters) return 0;
         double H[6][6], A[MAXS * MAXS], step[MAXS];
         lagrangian_hessian(n, r, u, rho, lam, H);
         memset(A, 0, sizeof(double) * k * k);
@@ -409,7 +410,8 @@ typedef struct {
     int active[MAXN], kkt, tested, ok, strict;
 } Refined;
 
-static void refine_kkt(const Setup *S, const double *p0, const double *L, Refined *out) {
+static void refine_kkt(const Setup *S, const double *p0, const double *L, const int *guess,
+                       int iters, Refined *out) {
     int n = S->n, todo = 1;
     double R0[3][3], tol_t = 1e-9 * S->weight;
     rot_from_angles(p0 + 3, R0);
@@ -417,14 +419,14 @@ static void refine_kkt(const Setup *S, const double *p0, const double *L, Refine
     memcpy(out->R, R0, sizeof(R0));
     out->kkt = out->tested = out->ok = 0;
     out->strict = 1;
-    for (int i = 0; i < n; i++) { out->active[i] = 1; out->lam[i] = 0.0; }
+    for (int i = 0; i < n; i++) { out->active[i] = guess[i]; out->lam[i] = 0.0; }
     for (int j = 0; j < 6; j++) todo &= isfinite(p0[j]);
     for (int round = 0; round < S->rounds && todo; round++) {
         double c[3], R[3][3], lam[MAXN], r[MAXN][3], u[MAXN][3], rho[MAXN];
         int *active = out->active;
         memcpy(c, p0, 3 * sizeof(double));
         memcpy(R, R0, sizeof(R0));
-        int nok = newton(S, c, R, L, active, lam);
+        int nok = newton(S, c, R, L, active, lam, iters);
         cable_terms(S, c, R, r, u, rho);
         int drop = -1, add = -1;
         for (int i = 0; i < n; i++) {
@@ -614,9 +616,6 @@ static int solve_one(const Setup *S, const double *L, const double *est, double 
     for (int j = 0; j < 6; j++) e[j] = isfinite(est[j]) ? est[j] : 0.0;
     int k = 0;
     memcpy(starts[k++], e, sizeof(e));
-    memcpy(starts[k], e, sizeof(e));
-    starts[k][3] = starts[k][4] = starts[k][5] = 0.0;
-    k++;
     for (int i = 0; i < n; i++) {
         for (int j = 0; j < 3; j++) C[i][j] = S->a[i][j] - S->b[i][j];
         rad[i] = L[i];
@@ -633,8 +632,17 @@ static int solve_one(const Setup *S, const double *L, const double *est, double 
      * test runs lazily, lowest KKT point first, so most starts never need it. */
     Refined f[MAXSTARTS + 3];
     int order[MAXSTARTS + 3];
+    int guess[MAXN], all[MAXN], any = 0;
+    {   /* taut_guess: cables within taut_guess of their length at the estimate */
+        double R[3][3], r[MAXN][3], u[MAXN][3], rho[MAXN];
+        rot_from_angles(e + 3, R);
+        cable_terms(S, e, R, r, u, rho);
+        for (int i = 0; i < n; i++) { guess[i] = rho[i] >= L[i] - S->taut_guess; any |= guess[i]; all[i] = 1; }
+        if (!any) for (int i = 0; i < n; i++) guess[i] = 1;
+    }
     for (int s = 0; s < k; s++) {
-        refine_kkt(S, starts[s], L, &f[s]);
+        refine_kkt(S, starts[s], L, s == 0 ? guess : all, s == 0 ? S->iters : S->guard_iters,
+                   &f[s]);
         order[s] = s;
     }
     for (int i = 0; i < k; i++)
@@ -683,8 +691,8 @@ static int get_array(PyObject *obj, int nd, const char *name, PyArrayObject **ou
     return 1;
 }
 
-/* solve(anchors (n,3), attachments (n,3), weight, settings (5,) [step_c, step_w, iters,
- * rounds, height_tie], tilts (t,3) rad, L (m,n), est (m,6), pose (m,6), ten (m,n),
+/* solve(anchors (n,3), attachments (n,3), weight, settings (7,) [step_c, step_w, iters,
+ * rounds, height_tie, guard_iters, taut_guess], tilts (t,3) rad, L (m,n), est (m,6), pose (m,6), ten (m,n),
  * taut (m,n) float 0/1, res (m,), status (m,) float) -> None */
 static PyObject *py_solve(PyObject *self, PyObject *args) {
     PyObject *o[12];
@@ -702,7 +710,7 @@ static PyObject *py_solve(PyObject *self, PyObject *args) {
     S.n = (int)PyArray_DIM(a[0], 0);
     int m = (int)PyArray_DIM(a[4], 0);
     if (S.n < 1 || S.n > MAXN || PyArray_DIM(a[4], 1) != S.n || PyArray_DIM(a[5], 0) != m ||
-        PyArray_DIM(a[3], 0) > MAXSTARTS || PyArray_DIM(a[2], 0) != 5) {
+        PyArray_DIM(a[3], 0) > MAXSTARTS || PyArray_DIM(a[2], 0) != 7) {
         PyErr_SetString(PyExc_ValueError, "lengths: shapes do not fit the robot");
         return NULL;
     }
@@ -715,6 +723,8 @@ static PyObject *py_solve(PyObject *self, PyObject *args) {
     S.weight = weight;
     S.step_c = st[0]; S.step_w = st[1]; S.iters = (int)st[2]; S.rounds = (int)st[3];
     S.height_tie = st[4];
+    S.guard_iters = (int)st[5];
+    S.taut_guess = st[6];
     S.ntilt = (int)PyArray_DIM(a[3], 0);
     for (int t = 0; t < S.ntilt; t++)
         for (int j = 0; j < 3; j++) S.tilt[t][j] = ti[3 * t + j];
