@@ -234,3 +234,23 @@ def test_domain_rows_count_statuses_and_wrong_answers():
     assert row["median_us"] == pytest.approx(10)
     perf = exact_fk.performance_row([1e-5, 3e-5], [0.1], 5e4, "numpy", 1)
     assert perf["speedup_vs_eq5"] == pytest.approx(0.1 / 2e-5)
+
+
+def test_cli_exact_prints_pose_status_and_tensions(tmp_path, capsys):
+    import json
+
+    from cablefk.cli import main
+
+    model, robot = _model("paper"), paper_robot()
+    path = tmp_path / "fk_model.json"
+    model.save(path)
+    L = robot.ik([0.01, -0.02, 0.08, 0.0, 0.0, 0.0])
+    assert main(["fk", "--exact", str(path), *map(str, L)]) == 0
+    out = capsys.readouterr().out
+    assert "status = exact" in out and "tension = [" in out
+    sol = model.solve(L)
+    z = float(next(ln for ln in out.splitlines() if ln.startswith("z ")).split()[2])
+    assert z == pytest.approx(sol.pose[2] * 1e3, abs=1e-6)
+    assert main(["fk", "--exact", "--json", str(path), "0.01", "0.01", "0.01", "0.01"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["status"] == "infeasible" and data["x"] is None

@@ -24,6 +24,8 @@ def _parser() -> argparse.ArgumentParser:
     fk = sub.add_parser("fk", help="pose of the end-effector for given cable lengths")
     fk.add_argument("model", help="FK model file (JSON), e.g. results/fk_model.json")
     fk.add_argument("lengths", nargs="+", type=float, help="cable lengths in m, in cable order")
+    fk.add_argument("--exact", action="store_true",
+                    help="refine to the exact equilibrium (FKModel.solve): pose, status, tensions")
     fmt = fk.add_mutually_exclusive_group()
     fmt.add_argument("--si", action="store_true", help="print m and rad instead of mm and deg")
     fmt.add_argument("--json", action="store_true", help="print a JSON object (m, rad)")
@@ -39,16 +41,39 @@ def format_pose(pose: Sequence[float], si: bool = False) -> str:
     return "\n".join(lines)
 
 
+def format_solution(sol, si: bool = False, as_json: bool = False) -> str:
+    """An exact FK answer (:class:`cablefk.learn.exact.FKSolution`): pose, status, tensions."""
+    if as_json:
+        def num(v: float) -> float | None:  # strict JSON has no NaN: null
+            return float(v) if np.isfinite(v) else None
+
+        return json.dumps({**{o: num(v) for o, v in zip(OUTPUTS, sol.pose, strict=True)},
+                           "status": sol.status, "tension_n": [num(t) for t in sol.tension],
+                           "taut": [bool(t) for t in sol.taut], "residual": num(sol.residual),
+                           "extrapolated": sol.extrapolated})
+    tensions = ", ".join(f"{t:.4f}" for t in sol.tension)
+    lines = [format_pose(sol.pose, si=si), f"status = {sol.status}",
+             f"tension = [{tensions}] N"]
+    if sol.extrapolated:
+        lines.append("note: the lengths lie outside the model's training domain (the learned "
+                     "estimate was extrapolated)")
+    return "\n".join(lines)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``cablefk`` console script; returns the exit status."""
     args = _parser().parse_args(argv)
     try:
         model = FKModel.load(args.model)
-        pose = model.predict(np.array(args.lengths, dtype=float))
+        lengths = np.array(args.lengths, dtype=float)
+        sol = model.solve(lengths) if args.exact else None
+        pose = model.predict(lengths) if sol is None else sol.pose
     except (ValueError, OSError) as exc:
         print(f"cablefk fk: error: {exc}", file=sys.stderr)
         return 2
-    if args.json:
+    if sol is not None:
+        print(format_solution(sol, si=args.si, as_json=args.json))
+    elif args.json:
         print(json.dumps(dict(zip(OUTPUTS, map(float, pose), strict=True))))
     else:
         print(format_pose(pose, si=args.si))

@@ -2,9 +2,12 @@
 # size study (Fig. 3) and the emulated experiment (Figs. 15-16) (cablefk.control, .helix,
 # .emulated). Every run steps the MuJoCo model of cablefk.physics.sim in time.
 
-TRACKING_CASES = ["closed_loop_fk", "closed_loop_fk_paper", "closed_loop_perfect", "open_loop"]
+TRACKING_CASES = ["closed_loop_fk", "closed_loop_fk_paper", "closed_loop_perfect", "open_loop",
+                  "closed_loop_exact_fk"]
+# Every emulated case with the learned FK as feedback, and two with the exact FK (FKModel.solve
+# on the nominal robot): what model mismatch costs apart from what FK error costs.
 EMULATED_CASES = ["nominal", "cable_axial_stiffness", "cable_density", "anchor_error",
-                  "encoder_resolution", "actuator_lag", "all"]
+                  "encoder_resolution", "actuator_lag", "all", "nominal_exact_fk", "all_exact_fk"]
 
 
 rule simulate_tracking:
@@ -70,6 +73,7 @@ rule fig13_tracking_errors:
         paper="results/tracking_closed_loop_fk_paper.parquet",
         perfect="results/tracking_closed_loop_perfect.parquet",
         open_loop="results/tracking_open_loop.parquet",
+        exact="results/tracking_closed_loop_exact_fk.parquet",
     output:
         report("figures/fig13_tracking_errors.png", caption="../report/fig13.rst",
                category="Control"),
@@ -86,6 +90,7 @@ rule fig14_path_3d:
         fk="results/tracking_closed_loop_fk.parquet",
         paper="results/tracking_closed_loop_fk_paper.parquet",
         open_loop="results/tracking_open_loop.parquet",
+        exact="results/tracking_closed_loop_exact_fk.parquet",
     output:
         report("figures/fig14_path_3d.png", caption="../report/fig14.rst", category="Control"),
     params:
@@ -230,6 +235,7 @@ rule fig16_emulated_tracking_errors:
     input:
         all="results/emulated/tracking_all.parquet",
         nominal="results/emulated/tracking_nominal.parquet",
+        all_exact="results/emulated/tracking_all_exact_fk.parquet",
     output:
         report("figures/fig16_emulated_tracking_errors.png", caption="../report/fig16.rst",
                category="Emulated experiment"),

@@ -9,6 +9,8 @@ from cablefk.control.emulated import IMPERFECTIONS, Imperfections
 from cablefk.control.loop import TrackingResult
 from cablefk.files import rule_log, write_table
 
+EXACT = "_exact_fk"  # case suffix: the exact FK (FKModel.solve) as feedback
+
 UNITS = {"cable_axial_stiffness": "N (EA)", "cable_density": "kg/m", "anchor_error": "m (std)",
          "encoder_resolution": "m/count", "actuator_lag": "s"}
 
@@ -18,18 +20,21 @@ def main(sm) -> None:
     rows = []
     for case, path in zip(sm.params.cases, sm.input.logs, strict=True):
         log = TrackingResult.from_parquet(path)
-        active = imp.case(case).active
+        exact = case.endswith(EXACT)
+        active = imp.case(case.removesuffix(EXACT)).active
         magnitude = ", ".join(f"{name} = {getattr(imp, name):g} {UNITS[name]}" for name in active)
         summary = log.summary(1.0)
         rows.append({"plant": "emulated", "case": case, "imperfections": magnitude or "none",
+                     "feedback": "exact FK" if exact else "learned FK",
                      "max_error_mm": summary["max_error_mm"],
                      "rms_error_mm": summary["rms_error_mm"],
                      "final_error_mm": summary["final_error_mm"],
                      "fk_max_error_mm": 1e3 * float(log.estimate_errors.max()),
                      "completed": log.completed, "stop_reason": log.reason})
     table = pd.DataFrame(rows)
-    nominal = table.loc[table["case"] == "nominal", "max_error_mm"].iloc[0]
-    table["max_error_increase_mm"] = table["max_error_mm"] - nominal
+    # Each run against the nominal plant with the same feedback.
+    nominal = table[table["imperfections"] == "none"].set_index("feedback")["max_error_mm"]
+    table["max_error_increase_mm"] = table["max_error_mm"] - table["feedback"].map(nominal)
     notes = f"""
     EMULATED experiment, not a hardware run (the paper's TaarLab robot cannot be repeated here).
     Closed loop with the controller's FK model (results/fk_model.json) along the helix of
@@ -39,7 +44,10 @@ def main(sm) -> None:
     joined by ball joints). `nominal` is the same loop on the simulated plant (every imperfection
     off; it equals the closed_loop_fk case). Errors: true minus desired position over every tick;
     `fk_max_error_mm`: the FK estimate against the plant's true position;
-    `max_error_increase_mm`: the cost of the imperfection over the nominal plant.
+    `max_error_increase_mm`: the cost of the imperfection over the nominal plant with the same
+    feedback. `feedback`: the learned FK (FKModel.predict) or the exact FK (FKModel.solve on the
+    nominal robot, cases `*_exact_fk`): with exact FK the error left is the cost of the model
+    mismatch alone.
     """
     write_table(table, sm.output.csv, title="Emulated experiment: tracking error per imperfection",
                 notes=" ".join(notes.split()), md_path=sm.output.md)

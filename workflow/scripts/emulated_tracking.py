@@ -1,8 +1,10 @@
 """Rule emulated_tracking: the closed loop with FK feedback on the emulated plant, per case.
 
 Cases: ``nominal`` (every imperfection off: the simulated plant), each imperfection alone,
-and ``all`` together (magnitudes from config ``emulated.imperfections``). Emulated, not a
-hardware run.
+and ``all`` together (magnitudes from config ``emulated.imperfections``); ``nominal_exact_fk``
+and ``all_exact_fk``: the same plants with the exact FK (``FKModel.solve`` on the nominal robot)
+as feedback, so that the cost of model mismatch shows apart from the cost of FK error.
+Emulated, not a hardware run.
 """
 
 import pandas as pd
@@ -12,6 +14,8 @@ from cablefk.control.loop import TrackingSetup, track, zero_angle_lengths
 from cablefk.data.dataset import dataset_arrays
 from cablefk.files import rule_log
 from cablefk.learn.fk import FKModel
+
+EXACT = "_exact_fk"  # case suffix: the exact FK (FKModel.solve) as feedback
 
 
 def main(sm) -> None:
@@ -24,10 +28,13 @@ def main(sm) -> None:
     length_box, position_box = setup.training_boxes(L, P)
     start = zero_angle_lengths(robot, setup.helix.position(0.0))
     for case, path in zip(sm.params.cases, sm.output.logs, strict=True):
-        plant = EmulatedPlant(robot, base.case(case), setup.sim_params, lengths=start,
-                              **setup.limits)
+        exact = case.endswith(EXACT)
+        plant = EmulatedPlant(robot, base.case(case.removesuffix(EXACT)), setup.sim_params,
+                              lengths=start, **setup.limits)
+        estimator = (lambda lengths: model.solve(lengths).pose) if exact else model.predict
         result = track(robot, plant, setup.helix, setup.params, feedback="estimate",
-                       estimator=model.predict, length_box=length_box, position_box=position_box)
+                       estimator=estimator, length_box=None if exact else length_box,
+                       position_box=position_box)
         result.to_parquet(path)
 
 

@@ -9,6 +9,7 @@ from cablefk.report import plots
 CASES = {"fk": ("closed loop, controller's FK model", "C0"),
          "paper": ("closed loop, paper-faithful FK model", "C1"),
          "perfect": ("closed loop, true position", "C2"),
+         "exact": ("closed loop, exact FK (FKModel.solve)", "C4"),
          "open_loop": ("open loop (IK at zero angles)", "0.5")}
 
 

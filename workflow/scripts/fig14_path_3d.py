@@ -14,6 +14,7 @@ def main(sm) -> None:
     fk = TrackingResult.from_parquet(sm.input.fk).frame
     paper = TrackingResult.from_parquet(sm.input.paper).frame
     open_loop = TrackingResult.from_parquet(sm.input.open_loop).frame
+    exact = TrackingResult.from_parquet(sm.input.exact).frame
     fig = plots.plt.figure(figsize=(11, 5))
     ax = fig.add_subplot(1, 2, 1, projection="3d")
     ax.plot(fk["x_d"], fk["y_d"], fk["z_d"], "k--", lw=1.2, label="desired (eq. H)")
@@ -22,6 +23,8 @@ def main(sm) -> None:
             label="closed loop, paper-faithful FK")
     ax.plot(open_loop["x"], open_loop["y"], open_loop["z"], color="0.5", lw=0.9,
             label="open loop")
+    ax.plot(exact["x"], exact["y"], exact["z"], color="C4", lw=0.9,
+            label="closed loop, exact FK")
     ax.scatter(*robot.anchors.T, color="k", marker="s", s=12, label="anchors")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
@@ -35,6 +38,7 @@ def main(sm) -> None:
     top.plot(fk["x"], fk["y"], color="C0", lw=1.0, label="closed loop, FK model")
     top.plot(paper["x"], paper["y"], color="C1", lw=0.9, label="closed loop, paper-faithful FK")
     top.plot(open_loop["x"], open_loop["y"], color="0.5", lw=0.9, label="open loop")
+    top.plot(exact["x"], exact["y"], color="C4", lw=0.9, label="closed loop, exact FK")
     top.set_aspect("equal")
     top.set_xlabel("x (m)")
     top.set_ylabel("y (m)")

@@ -8,10 +8,12 @@ from cablefk.report import plots
 def main(sm) -> None:
     emu = TrackingResult.from_parquet(sm.input.all)
     nom = TrackingResult.from_parquet(sm.input.nominal)
+    exact = TrackingResult.from_parquet(sm.input.all_exact)
     fig, axes = plots.figure(2, 2, figsize=(10, 6), sharex=True)
     plots.tracking_error_panels(axes, [
         plots.ErrorRun(emu.frame, emu.errors, "emulated plant", "C3", 1.0),
-        plots.ErrorRun(nom.frame, nom.errors, "simulated plant", "C0", 0.9)])
+        plots.ErrorRun(nom.frame, nom.errors, "simulated plant", "C0", 0.9),
+        plots.ErrorRun(exact.frame, exact.errors, "emulated plant, exact FK", "C4", 0.9)])
     axes.flat[0].legend(fontsize=7)
     axes.flat[3].legend(fontsize=7)
     status = "" if emu.completed else f" (stopped at {emu.stop_time:.2f} s: {emu.reason})"

@@ -12,6 +12,8 @@ FEEDBACK = {
     "closed_loop_fk_paper": "FK model results/fk_model_paper.json (the paper's inputs and neurons)",
     "closed_loop_perfect": "true position (the controller's own limit)",
     "open_loop": "none: IK lengths of the helix at zero angles",
+    "closed_loop_exact_fk": "exact FK: results/fk_model.json refined to the equilibrium "
+                            "(FKModel.solve)",
 }
 
 
