@@ -24,7 +24,8 @@ def test_readme_lists_every_figure_and_csv_table():
 
 
 def test_every_paper_figure_has_a_target():
-    names = {t.split("/")[-1][:5] for t in pipeline_targets() if t.startswith("figures/")}
+    # Our own figures are named ext_* so that nobody takes them for the paper's.
+    names = {t.split("/")[-1][:5] for t in pipeline_targets() if t.startswith("figures/fig")}
     assert names == {f"fig{k:02d}" for k in range(1, 17)}
 
 

@@ -89,6 +89,13 @@ specs:
       rel_tolerance: 0.5
       better: lower
       note: "our improved inputs (lengths + zero-angle trilateration), mean of x, y, z"
+    - variant: exact
+      source: reports/fk_exact.csv
+      where: {domain: on manifold}
+      column: exact_mae_xyz_mm
+      rel_tolerance: 0.5
+      better: lower
+      note: "the controller's model refined to the equilibrium (FKModel.solve), mean of x, y, z absolute error against eq. 5 multi-start, on-manifold cases of reports/fk_exact.csv"
   nn_mae_angle:
     - variant: paper
       source: reports/nn_errors.csv
@@ -162,6 +169,13 @@ specs:
       rel_tolerance: 0.5
       better: lower
       note: "the controller's own limit (true position as feedback)"
+    - variant: exact_fk
+      source: reports/tracking.csv
+      where: {case: closed_loop_exact_fk}
+      column: max_error_mm
+      rel_tolerance: 0.5
+      better: lower
+      note: "the exact FK (FKModel.solve) as feedback; goal of issue 11: <= 0.4 mm"
   tracking_max_error_pct:
     - variant: improved_fk
       source: reports/tracking.csv

@@ -89,3 +89,27 @@ control_realtime:
   column: value
   unit: x real time
   goal: {op: ">=", value: 10}
+exact_fk_single_us:
+  area: exact FK
+  measure: "one exact FK query (FKModel.solve: estimate + refinement), median over every status"
+  source: reports/performance_exact_fk.csv
+  where: {method: "exact FK (FKModel.solve)"}
+  column: single_query_us
+  unit: us
+  goal: {op: "<=", value: 20}
+exact_fk_speedup_vs_eq5:
+  area: exact FK
+  measure: "eq. 5 multi-start time / exact FK query time, same cases"
+  source: reports/performance_exact_fk.csv
+  where: {method: "exact FK (FKModel.solve)"}
+  column: speedup_vs_eq5
+  unit: x
+  goal: {op: ">=", value: 1000}
+exact_fk_batch_per_s:
+  area: exact FK
+  measure: "batched exact FK queries per second"
+  source: reports/performance_exact_fk.csv
+  where: {method: "exact FK (FKModel.solve)"}
+  column: batch_per_s
+  unit: queries/s
+  goal: {op: ">=", value: 100000}
