@@ -34,6 +34,7 @@ Units SI: lengths m, poses ``[x, y, z, alpha, beta, gamma]`` in m and rad, tensi
 from __future__ import annotations
 
 import dataclasses
+import math
 import os
 import weakref
 from concurrent.futures import ThreadPoolExecutor
@@ -68,7 +69,8 @@ HEIGHT_TIE = 1e-9
 STEP_LIMIT = (0.005, 0.1)
 ITERS = 40
 ROUNDS = 8
-#: Newton iterations per active set of the guard starts (every start but the estimate).
+#: Newton iterations per active set of the tilted guard starts (they only look for a lower
+#: basin; one that does not converge quickly is dropped).
 GUARD_ITERS = 40
 #: A cable whose length at the estimate is within this of its own (m) starts taut.
 TAUT_GUESS = np.inf
@@ -145,22 +147,27 @@ def _lowest(poses: FloatArray, ok: NDArray) -> tuple[NDArray, NDArray]:
 def _refine_lowest(robot: Robot, L: FloatArray, starts: FloatArray) -> tuple[NDArray, ...]:
     """Refine ``(k, m, 6)`` starts of ``(m, n)`` lengths; per sample the lowest minimum.
 
-    The first start (the estimate) begins with :func:`taut_guess` and may take :data:`ITERS`
-    Newton iterations per active set; the guards begin with every cable taut and get
-    :data:`GUARD_ITERS` (a guard that does not converge quickly is dropped).
+    The first start (the estimate) begins with :func:`taut_guess`, the others with every cable
+    taut; the estimate and the settler's start may take :data:`ITERS` Newton iterations per
+    active set, the tilted guards :data:`GUARD_ITERS` (a guard that does not converge quickly
+    is dropped).
 
     Returns ``(pose, tension, taut, neutral, found)`` with ``(m, ...)`` arrays.
     """
     k, m, _ = starts.shape
     n = L.shape[1]
-    first = kkt.refine(robot, starts[0], L, taut_guess(robot, starts[0], L), max_shift=np.inf,
-                       max_shift_deg=np.inf, step_limit=STEP_LIMIT, iters=ITERS, rounds=ROUNDS)
-    parts = [first]
+    def run(first: int, last: int, taut: NDArray, iters: int) -> tuple:
+        count = (last - first) * m
+        return kkt.refine(robot, starts[first:last].reshape(count, 6),
+                          np.tile(L, (last - first, 1)), taut, max_shift=np.inf,
+                          max_shift_deg=np.inf, step_limit=STEP_LIMIT, iters=iters,
+                          rounds=ROUNDS)
+
+    parts = [run(0, 1, taut_guess(robot, starts[0], L), ITERS)]
     if k > 1:
-        parts.append(kkt.refine(
-            robot, starts[1:].reshape((k - 1) * m, 6), np.tile(L, (k - 1, 1)),
-            np.ones(((k - 1) * m, n), dtype=bool), max_shift=np.inf, max_shift_deg=np.inf,
-            step_limit=STEP_LIMIT, iters=GUARD_ITERS, rounds=ROUNDS))
+        parts.append(run(1, 2, np.ones((m, n), dtype=bool), ITERS))
+    if k > 2:
+        parts.append(run(2, k, np.ones(((k - 2) * m, n), dtype=bool), GUARD_ITERS))
     refined, ten, taut, ok, neutral = (np.concatenate(a) for a in zip(*parts, strict=True))
     best, found = _lowest(refined.reshape(k, m, 6), ok.reshape(k, m))
     pick = best * m + np.arange(m)
@@ -357,22 +364,42 @@ def neutral_representative(robot: Robot, poses: FloatArray, L: FloatArray, tensi
     return out
 
 
+_BOXES: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+def _training_box(model) -> tuple[FloatArray, FloatArray]:
+    """``(lo, hi)`` of the model's inputs over its training data (cached per model)."""
+    hit = _BOXES.get(model)
+    if hit is not None and hit[0] is model.models[0]:
+        return hit[1]
+    reg = model.models[0]  # the six regressors share their inputs
+    lo, scale = reg.input_offset_, reg.input_scale_
+    hi = lo + np.where(scale == 1.0, 0.0, scale)  # a constant input has scale 1 (lolimot)
+    tol = 1e-12 * np.maximum(np.abs(lo), 1.0)
+    box = (lo - tol, hi + tol)
+    _BOXES[model] = (reg, box)
+    return box
+
+
 def _extrapolated(model, L: FloatArray) -> NDArray:
     """``(m,)`` bool: some model input lies outside the range it was fitted on.
 
     Feature sets that hold the lengths are checked on them (cheap, and what a user can read
     off a command); the ``trilateration`` set on its features.
     """
-    reg = model.models[0]  # the six regressors share their inputs
-    lo, scale = reg.input_offset_, reg.input_scale_
+    lo, hi = _training_box(model)
     n = L.shape[1]
     if model.features in ("lengths", "trilateration+lengths"):
-        feats, lo, scale = L, lo[-n:], scale[-n:]
+        feats, lo, hi = L, lo[-n:], hi[-n:]
     else:
         feats = model._transform(L)
-    hi = lo + np.where(scale == 1.0, 0.0, scale)  # a constant input has scale 1 (lolimot)
-    tol = 1e-12 * np.maximum(np.abs(lo), 1.0)
-    return np.any((feats < lo - tol) | (feats > hi + tol), axis=1)
+    return np.any((feats < lo) | (feats > hi), axis=1)
+
+
+def _one_length_set(L: object, n: int) -> bool:
+    """A float64 ``(n,)`` array of finite positive lengths (the control loop's query)."""
+    return (type(L) is np.ndarray and L.shape == (n,) and L.dtype == np.float64
+            and all(0.0 < v < math.inf for v in L.tolist()))
 
 
 def solve(model, lengths: ArrayLike, threads: int | None = None) -> FKSolution:
@@ -392,10 +419,14 @@ def solve(model, lengths: ArrayLike, threads: int | None = None) -> FKSolution:
                          "exactly; fit it with robot=Robot(...) or load a model file saved "
                          "with one")
     model._check_fitted()
-    L = check_lengths(lengths, model.robot.n_cables, "lengths", max_ndim=2)
+    n = model.robot.n_cables
+    # Fast path (control loop): one checked float64 length set, straight to the refinement.
+    L = lengths if _one_length_set(lengths, n) else check_lengths(lengths, n, "lengths",
+                                                                    max_ndim=2)
     if L.ndim == 1:
         estimate = model.predict(L)[None]
-        out = solve_exact(model.robot, L[None], estimate)
+        out = (_solve_c(model.robot, L[None], estimate) if BACKEND == "c" else
+               _solve_numpy(model.robot, L[None], estimate))
         return FKSolution(out["pose"][0], out["tension"][0], out["taut"][0],
                           float(out["residual"][0]), str(out["status"][0]), estimate[0],
                           bool(_extrapolated(model, L[None])[0]))

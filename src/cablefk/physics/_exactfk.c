@@ -9,7 +9,7 @@
  *   1. infeasible if the outer balls |c - a_i| <= L_i + |b_i| do not meet (closed form);
  *   2. starts: the estimate (first active set: the cables near their length there), the
  *      zero-angle lowest point of the balls |c - (a_i - b_i)| <= L_i, and the estimate's
- *      position at the given tilts (these guards start all taut, fewer iterations);
+ *      position at the given tilts (these guards start all taut and get guard_iters);
  *   3. from each start: damped Newton on the KKT conditions of eq. 5 with an active set
  *      (drop the most negative tension, else add the most overlong slack cable), then the
  *      second-order test on the taut cables' tangent space (one-sided Jacobi SVD of the
@@ -641,7 +641,7 @@ static int solve_one(const Setup *S, const double *L, const double *est, double 
         if (!any) for (int i = 0; i < n; i++) guess[i] = 1;
     }
     for (int s = 0; s < k; s++) {
-        refine_kkt(S, starts[s], L, s == 0 ? guess : all, s == 0 ? S->iters : S->guard_iters,
+        refine_kkt(S, starts[s], L, s == 0 ? guess : all, s < 2 ? S->iters : S->guard_iters,
                    &f[s]);
         order[s] = s;
     }
