@@ -71,9 +71,9 @@ ITERS = 40
 ROUNDS = 8
 #: Newton iterations per active set of the tilted guard starts (they only look for a lower
 #: basin; one that does not converge quickly is dropped).
-GUARD_ITERS = 40
+GUARD_ITERS = 12
 #: A cable whose length at the estimate is within this of its own (m) starts taut.
-TAUT_GUESS = np.inf
+TAUT_GUESS = 1e-3
 #: Start orientations (deg) tried at the estimate's position besides the estimate itself:
 #: a robot with attachments off the centre-of-mass plane can have two minima far apart in
 #: angle (the uneven robot of the tests: 60 deg about x vs 60 deg about y), and the estimate
