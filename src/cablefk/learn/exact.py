@@ -402,6 +402,29 @@ def _one_length_set(L: object, n: int) -> bool:
             and all(0.0 < v < math.inf for v in L.tolist()))
 
 
+def _solve_one_c(model, L: FloatArray) -> FKSolution:
+    """One query on the compiled path with as little Python around it as possible (the
+    control loop's call): the same answer as the batch path."""
+    robot, n = model.robot, len(L)
+    est = model.predict(L)
+    pose, ten, taut = np.empty((1, 6)), np.empty((1, n)), np.empty((1, n))
+    res, code = np.empty(1), np.empty(1)
+    _exactfk.solve(*_c_setup(robot), L[None], est[None], pose, ten, taut, res, code)
+    status = STATUSES[int(code[0])]
+    if status == "failed":  # the numpy path's SLSQP safety net
+        out = _solve_numpy(robot, L[None], est[None])
+        pose, ten, res, status = out["pose"], out["tension"], out["residual"], out["status"][0]
+        taut = out["taut"]
+    lo, hi = _training_box(model)
+    if model.features == "trilateration":
+        extra = bool(_extrapolated(model, L[None])[0])
+    else:
+        extra = any(v < a or v > b for v, a, b in zip(L.tolist(), lo[-n:].tolist(),
+                                                      hi[-n:].tolist(), strict=True))
+    return FKSolution(pose[0], ten[0], np.asarray(taut[0]) > 0.5, float(res[0]), str(status),
+                      est, extra)
+
+
 def solve(model, lengths: ArrayLike, threads: int | None = None) -> FKSolution:
     """Exact FK of an :class:`cablefk.learn.fk.FKModel` on its own robot (see module doc).
 
@@ -423,10 +446,11 @@ def solve(model, lengths: ArrayLike, threads: int | None = None) -> FKSolution:
     # Fast path (control loop): one checked float64 length set, straight to the refinement.
     L = lengths if _one_length_set(lengths, n) else check_lengths(lengths, n, "lengths",
                                                                     max_ndim=2)
+    if L.ndim == 1 and BACKEND == "c":
+        return _solve_one_c(model, np.ascontiguousarray(L, dtype=float))
     if L.ndim == 1:
         estimate = model.predict(L)[None]
-        out = (_solve_c(model.robot, L[None], estimate) if BACKEND == "c" else
-               _solve_numpy(model.robot, L[None], estimate))
+        out = _solve_numpy(model.robot, L[None], estimate)
         return FKSolution(out["pose"][0], out["tension"][0], out["taut"][0],
                           float(out["residual"][0]), str(out["status"][0]), estimate[0],
                           bool(_extrapolated(model, L[None])[0]))
