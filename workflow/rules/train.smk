@@ -173,7 +173,11 @@ rule offmanifold_samples:
         robot=config["robot"],
         sim=config["sim"],
         n_samples=lambda wc: config["offmanifold"][f"{wc.part}_samples"],
-        offmanifold=config["offmanifold"],
+        # Only the keys of the part: the test noise does not retrain the controller's model.
+        perturbation=lambda wc: ({"length_noise_m": config["offmanifold"]["length_noise_m"]}
+                                 if wc.part == "test" else
+                                 {k: config["offmanifold"][k]
+                                  for k in ("train_noise_max_m", "train_tilt_deg")}),
         seed=config["seed"],
     resources:
         mem_mb=2000,

@@ -30,7 +30,7 @@ def main(sm) -> None:
     count = int(sm.params.n_samples)
     rng = np.random.default_rng(np.random.SeedSequence([sm.params.seed, STAGE[part]]))
     pick = np.sort(rng.choice(len(L), size=min(count, len(L)), replace=False))
-    off = sm.params.offmanifold
+    off = sm.params.perturbation
     if part == "test":
         noise = rng.normal(0.0, float(off["length_noise_m"]), size=(len(pick), L.shape[1]))
         perturbed = np.maximum(L[pick] + noise, MIN_LENGTH)
