@@ -57,7 +57,8 @@ def main(sm) -> None:
                                     kernel.BACKEND, 1)
     table = pd.DataFrame([exact_fk.domain_row(g) for _, g in cases.groupby("domain", sort=False)]
                          + [exact_fk.overall_row(cases)])
-    cases.to_parquet(sm.output.cases, index=False)
+    # Wall times stay out of results/: two runs of one config give the same bytes there.
+    cases.drop(columns="seconds").to_parquet(sm.output.cases, index=False)
     notes = f"""
     {count} cases per domain from commanded test positions (seeded), solved by the controller's
     FK model `{model.label}` (results/fk_model.json): `learned` is FKModel.predict, `exact`
