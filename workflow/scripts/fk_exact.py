@@ -13,7 +13,7 @@ import pandas as pd
 from cablefk.data.dataset import row_mask
 from cablefk.data.offmanifold import DOMAINS, domain_lengths
 from cablefk.files import rule_log, write_table
-from cablefk.learn import kernel
+from cablefk.learn import exact
 from cablefk.learn.fk import FKModel
 from cablefk.physics.statics import StaticsParams
 from cablefk.report import exact_fk
@@ -48,13 +48,13 @@ def main(sm) -> None:
                                          sol.status, seconds))
         all_L.append(L)
     cases = pd.concat(parts, ignore_index=True)
-    stack = np.vstack(all_L)
-    batch = stack[np.arange(BATCH_ROWS) % len(stack)]
+    batch = np.vstack(all_L)[np.arange(BATCH_ROWS) % (count * len(DOMAINS))]
     t0 = time.perf_counter()
-    model.solve(batch)
+    threads = min(2, int(sm.threads))  # the goal's two threads (the rule may hold more)
+    model.solve(batch, threads=threads)
     batch_per_s = len(batch) / (time.perf_counter() - t0)
     perf = exact_fk.performance_row(cases["seconds"], np.concatenate(eq5_s), batch_per_s,
-                                    kernel.BACKEND, 1)
+                                    exact.BACKEND, threads)
     table = pd.DataFrame([exact_fk.domain_row(g) for _, g in cases.groupby("domain", sort=False)]
                          + [exact_fk.overall_row(cases)])
     # Wall times stay out of results/: two runs of one config give the same bytes there.
@@ -69,14 +69,14 @@ def main(sm) -> None:
     reference, in % of the cases the reference solved; `wrong_over_0p1mm`: answers marked exact or
     neutral more than 0.1 mm from the reference (or where it found none). Errors over the
     cases the reference solved (exact errors over the answered ones; a neutral answer's angles
-    are not compared). `median_us`: one-query solve, median, backend `{kernel.BACKEND}`.
+    are not compared). `median_us`: one-query solve, median, backend `{exact.BACKEND}`.
     """
     write_table(table, sm.output.csv, title="Exact FK against eq. 5 multi-start", notes=notes,
                 md_path=sm.output.md)
     write_table(pd.DataFrame([perf]), sm.output.perf, title="Exact FK timing", notes=f"""
-    Measured in one run: `single_query_us` median over every case above of a one-query
-    FKModel.solve (every status); `eq5_query_us` median eq. 5 multi-start time of the same
-    feasible cases; `batch_per_s` one batched solve of {BATCH_ROWS} rows on one thread.""",
+    Measured in one run: `single_query_us` median one-query FKModel.solve over every case above
+    (every status); `eq5_query_us` median eq. 5 multi-start time of the same feasible cases;
+    `batch_per_s` one batched solve of {BATCH_ROWS} rows on `batch_threads` threads.""",
                 md_path=sm.output.perf_md)
 
 
