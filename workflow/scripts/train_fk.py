@@ -19,6 +19,10 @@ def main(sm) -> None:
     rng = streams.rng(sm.params.seed, "fk_training")
     out = train_models(L, poses, robot, sm.params.lolimot, rng, extra=extra)
 
+    # The augmented model is the controller's: its estimate must land in the right basin of
+    # eq. 5 off the manifold (FKModel.solve), which the on-manifold RMSE does not measure.
+    if sm.params.train_augment:
+        out["controller"] = "improved"
     out[out["controller"]].save(sm.output.controller)
     for name in ("paper", "validation", "improved", "validation_full", "improved_full"):
         out[name].save(getattr(sm.output, name))

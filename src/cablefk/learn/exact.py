@@ -1,0 +1,463 @@
+"""Exact FK: a learned pose estimate refined to the lowest equilibrium of eq. 5.
+
+The learned FK (:class:`cablefk.learn.fk.FKModel`) is a regression: a fraction of a
+millimetre off on the zero-angle IK manifold it was trained on, more off it. The exact
+answer is a warm-started Newton solve away (:func:`cablefk.physics.kkt.refine`: Newton on the
+KKT conditions of eq. 5 with an active set and a second-order test). :func:`solve_exact` runs
+that refinement from a few starts per query and keeps the lowest strict local minimum.
+
+Statuses (:data:`STATUSES`):
+
+- ``"exact"``: a strict local minimum of eq. 5 (KKT residual below
+  :data:`cablefk.physics.kkt.NEWTON_TOL`, reduced Hessian positive definite), the lowest of the
+  minima reached from the starts. Guaranteed: it is an equilibrium and a strict local minimum
+  of the height; *lowest* is guaranteed only over the basins of the starts (the learned
+  estimate, the zero-angle lowest point of the balls the settler starts from, and the
+  estimate's position at the four tilts of :data:`TILTED_STARTS`), which is what guards
+  against the wrong basin. No cheap
+  certificate of global optimality exists for eq. 5 (it is not convex over orientations).
+- ``"neutral"``: the same, but the reduced Hessian is singular: the end-effector can turn
+  without raising its centre of mass (e.g. two taut diagonal cables whose attachment line
+  passes through the centre of mass). The position is exact, the angles are not set by the
+  lengths; the representative returned is the most level pose of the neutral family
+  (largest ``R[2, 2]``) that keeps every cable within its length.
+- ``"infeasible"``: the outer balls of eq. 6 (radius ``L_i + |b_i|`` about ``a_i``) do not
+  meet, so no pose satisfies the lengths (a proof, computed in closed form by
+  :func:`cablefk.physics.balls.lowest_point_in_balls`). The pose is NaN.
+- ``"failed"``: no start converged to a local minimum, nor the refinement of an SLSQP
+  solve of eq. 5 from the same starts (the safety net, rare and slow); the pose is the
+  learned estimate, flagged, never passed off as exact.
+
+Units SI: lengths m, poses ``[x, y, z, alpha, beta, gamma]`` in m and rad, tensions N.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import os
+import weakref
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from cablefk.model.robot import Robot, angles_from_rotation, check_lengths, rotation
+from cablefk.physics import kkt
+from cablefk.physics.balls import lowest_point_in_balls, outer_radii
+
+FloatArray = NDArray[np.float64]
+
+try:
+    from cablefk.physics import _exactfk
+except ImportError:  # built without a C compiler: the numpy path serves
+    _exactfk = None
+if os.environ.get("CABLEFK_NO_EXTENSION", "0") not in ("", "0"):
+    _exactfk = None
+#: Which path :func:`solve_exact` takes by default: ``"c"`` (compiled) or ``"numpy"``.
+BACKEND = "numpy" if _exactfk is None else "c"
+
+#: The statuses of an exact FK answer, in order of trust.
+STATUSES = ("exact", "neutral", "infeasible", "failed")
+#: Two minima within this height of each other (m) are tied; the earlier start wins, so the
+#: answer does not jump between statically identical poses.
+HEIGHT_TIE = 1e-9
+#: Damped Newton of the refinement: the largest move (m) and turn (rad) per iteration, the
+#: iterations per active set and the active-set rounds. Starts lie millimetres and degrees
+#: from the answer, where a full Newton step on the KKT system can overshoot into another
+#: basin; the cap is a few times the estimate's error and costs nothing near the solution.
+STEP_LIMIT = (0.005, 0.1)
+ITERS = 40
+ROUNDS = 8
+#: Newton iterations per active set of the tilted guard starts (they only look for a lower
+#: basin; one that does not converge quickly is dropped).
+GUARD_ITERS = 12
+#: A cable whose length at the estimate is within this of its own (m) starts taut.
+TAUT_GUESS = 1e-3
+#: Start orientations (deg) tried at the estimate's position besides the estimate itself:
+#: a robot with attachments off the centre-of-mass plane can have two minima far apart in
+#: angle (the uneven robot of the tests: 60 deg about x vs 60 deg about y), and the estimate
+#: of a model trained near one of them lands in its basin.
+TILTED_STARTS = ((50.0, 0.0, 0.0), (-50.0, 0.0, 0.0), (0.0, 50.0, 0.0), (0.0, -50.0, 0.0))
+#: Bisection steps of the neutral representative (the feasible turn about the neutral axis).
+_NEUTRAL_BISECTIONS = 40
+#: A neutral direction whose translation exceeds this (m per rad of turn) is not a turn
+#: about the centre of mass; its pose is returned as found.
+_PURE_TURN = 1e-6
+
+
+@dataclasses.dataclass(frozen=True)
+class FKSolution:
+    """Answer of the exact FK for one query or a batch.
+
+    Attributes:
+        pose: ``(6,)`` or ``(m, 6)`` poses, m and rad (NaN where infeasible; the learned
+            estimate where failed).
+        tension: ``(n,)`` or ``(m, n)`` cable tensions, N (NaN unless exact or neutral).
+        taut: ``(n,)`` or ``(m, n)`` bool, cables carrying load.
+        residual: scalar or ``(m,)`` dimensionless equilibrium residual
+            (:func:`cablefk.physics.kkt.residual`; NaN unless exact or neutral).
+        status: ``str`` or ``(m,)`` array of :data:`STATUSES`.
+        estimate: ``(6,)`` or ``(m, 6)`` the learned estimate the refinement started from.
+        extrapolated: bool or ``(m,)``: the lengths lie outside the model's training domain
+            (the estimate is an extrapolation; the refinement does not care).
+    """
+
+    pose: FloatArray
+    tension: FloatArray
+    taut: NDArray[np.bool_]
+    residual: FloatArray | float
+    status: NDArray[np.str_] | str
+    estimate: FloatArray
+    extrapolated: NDArray[np.bool_] | bool
+
+    @property
+    def solved(self) -> NDArray[np.bool_] | bool:
+        """Exact or neutral: the position is the equilibrium's."""
+        ok = np.isin(np.asarray(self.status), ("exact", "neutral"))
+        return bool(ok) if ok.ndim == 0 else ok
+
+
+def _starts(robot: Robot, L: FloatArray, estimate: FloatArray) -> FloatArray:
+    """``(k, m, 6)`` start poses: the estimate, the balls' level start of the settler, and
+    the estimate's position tilted by :data:`TILTED_STARTS`."""
+    balls, has = lowest_point_in_balls(robot.anchors - robot.attachments, L)
+    settler = np.zeros_like(estimate)
+    settler[:, :3] = np.where(has[:, None], balls, estimate[:, :3])
+    tilted = [np.c_[estimate[:, :3], np.broadcast_to(np.radians(a), (len(L), 3))]
+              for a in TILTED_STARTS]
+    return np.stack([estimate, settler, *tilted])
+
+
+def taut_guess(robot: Robot, poses: FloatArray, L: FloatArray) -> NDArray:
+    """``(m, n)`` cables within :data:`TAUT_GUESS` of their length at ``poses`` (all where
+    none is): the first active set of the estimate's refinement."""
+    guess = robot.ik(poses) >= L - TAUT_GUESS
+    return guess | ~guess.any(axis=1, keepdims=True)
+
+
+def _lowest(poses: FloatArray, ok: NDArray) -> tuple[NDArray, NDArray]:
+    """Per sample ``(best start, found)``: the earliest start within :data:`HEIGHT_TIE` of
+    the lowest accepted minimum; ``poses`` ``(k, m, 6)``, ``ok`` ``(k, m)``."""
+    z = np.where(ok, poses[..., 2], np.inf)
+    z_best = z.min(axis=0)
+    return np.argmax(z <= z_best + HEIGHT_TIE, axis=0), np.isfinite(z_best)
+
+
+def _refine_lowest(robot: Robot, L: FloatArray, starts: FloatArray) -> tuple[NDArray, ...]:
+    """Refine ``(k, m, 6)`` starts of ``(m, n)`` lengths; per sample the lowest minimum.
+
+    The first start (the estimate) begins with :func:`taut_guess`, the others with every cable
+    taut; the estimate and the settler's start may take :data:`ITERS` Newton iterations per
+    active set, the tilted guards :data:`GUARD_ITERS` (a guard that does not converge quickly
+    is dropped).
+
+    Returns ``(pose, tension, taut, neutral, found)`` with ``(m, ...)`` arrays.
+    """
+    k, m, _ = starts.shape
+    n = L.shape[1]
+    def run(first: int, last: int, taut: NDArray, iters: int) -> tuple:
+        count = (last - first) * m
+        return kkt.refine(robot, starts[first:last].reshape(count, 6),
+                          np.tile(L, (last - first, 1)), taut, max_shift=np.inf,
+                          max_shift_deg=np.inf, step_limit=STEP_LIMIT, iters=iters,
+                          rounds=ROUNDS)
+
+    parts = [run(0, 1, taut_guess(robot, starts[0], L), ITERS)]
+    if k > 1:
+        parts.append(run(1, 2, np.ones((m, n), dtype=bool), ITERS))
+    if k > 2:
+        parts.append(run(2, k, np.ones(((k - 2) * m, n), dtype=bool), GUARD_ITERS))
+    refined, ten, taut, ok, neutral = (np.concatenate(a) for a in zip(*parts, strict=True))
+    best, found = _lowest(refined.reshape(k, m, 6), ok.reshape(k, m))
+    pick = best * m + np.arange(m)
+    return refined[pick], ten[pick], taut[pick], neutral[pick] & found, found
+
+
+def _slsqp_starts(robot: Robot, L: FloatArray, starts: FloatArray) -> FloatArray:
+    """``(1, m, 6)`` local minima of eq. 5 by SLSQP from the same starts (NaN if none).
+
+    The safety net for the rare sample where no Newton start converged: SLSQP descends on
+    the height, so it reaches a minimum where Newton on the KKT system cycles; its answer is
+    only a start, made exact by the refinement.
+    """
+    from cablefk.physics.statics import lowest_equilibrium
+
+    out = np.full((1, len(L), 6), np.nan)
+    for j in range(len(L)):
+        res = lowest_equilibrium(robot, L[j], starts=starts[:, j])
+        if res.status == "optimal":
+            out[0, j] = res.pose
+    return out
+
+
+def solve_exact(robot: Robot, lengths: ArrayLike, estimate: ArrayLike,
+                backend: str | None = None, threads: int = 1) -> dict[str, NDArray]:
+    """Exact equilibria of ``(m, n)`` lengths from ``(m, 6)`` estimates (see module doc).
+
+    Args:
+        robot: the robot; lengths: ``(m, n)`` (or ``(n,)``) cable lengths, m; estimate:
+            ``(m, 6)`` start poses (m, rad), e.g. ``FKModel.predict``.
+        backend: ``"c"`` (the compiled refinement, ``src/cablefk/physics/_exactfk.c``: the
+            same algorithm; a sample it leaves failed goes on to the numpy path and its SLSQP
+            safety net) or ``"numpy"``; default :data:`BACKEND`.
+        threads: threads of the compiled path for a batch (the numpy path uses one).
+
+    Returns:
+        dict of ``(m, ...)`` arrays: ``pose``, ``tension``, ``taut``, ``residual``, ``status``.
+    """
+    L = np.atleast_2d(check_lengths(lengths, robot.n_cables, "lengths", max_ndim=2))
+    est = np.atleast_2d(np.asarray(estimate, dtype=float))
+    if est.shape != (len(L), 6):
+        raise ValueError(f"estimate: expected shape ({len(L)}, 6), got {est.shape}")
+    backend = BACKEND if backend is None else backend
+    if backend not in ("c", "numpy"):
+        raise ValueError(f"backend: expected 'c' or 'numpy', got {backend!r}")
+    if backend == "c":
+        if _exactfk is None:
+            raise ValueError("backend: 'c' needs the compiled extension (make venv)")
+        return _solve_c(robot, L, est, threads)
+    return _solve_numpy(robot, L, est)
+
+
+_SETUPS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+#: Rows below which a batch is not split across threads.
+MIN_ROWS_PER_THREAD = 500
+
+
+def _c_setup(robot: Robot) -> tuple:
+    """The robot and solver constants the C refinement takes (contiguous float64), cached."""
+    key = (STEP_LIMIT, ITERS, ROUNDS, HEIGHT_TIE, TILTED_STARTS, GUARD_ITERS, TAUT_GUESS)
+    hit = _SETUPS.get(robot)
+    if hit is not None and hit[0] == key:
+        return hit[1]
+    settings = np.array([STEP_LIMIT[0], STEP_LIMIT[1], ITERS, ROUNDS, HEIGHT_TIE, GUARD_ITERS,
+                         TAUT_GUESS], dtype=float)
+    tilts = np.radians(np.asarray(TILTED_STARTS, dtype=float)).reshape(-1, 3)
+    setup = (np.ascontiguousarray(robot.anchors), np.ascontiguousarray(robot.attachments),
+             float(robot.weight), settings, np.ascontiguousarray(tilts))
+    _SETUPS[robot] = (key, setup)
+    return setup
+
+
+_CODES = np.array(STATUSES)
+
+
+def _solve_c(robot: Robot, L: FloatArray, est: FloatArray, threads: int = 1
+             ) -> dict[str, NDArray]:
+    """The compiled path; samples it leaves failed are solved again by the numpy path.
+
+    A batch is split into one block of rows per thread; the C loop releases the GIL, so the
+    blocks run in parallel and the result does not depend on the thread count.
+    """
+    m, n = L.shape
+    pose, tension, taut = np.empty((m, 6)), np.empty((m, n)), np.empty((m, n))
+    res, code = np.empty(m), np.empty(m)
+    setup = _c_setup(robot)
+    L = np.ascontiguousarray(L, dtype=float)
+    est = np.ascontiguousarray(est, dtype=float)
+    threads = max(1, min(int(threads), m // MIN_ROWS_PER_THREAD))
+    if threads == 1:
+        _exactfk.solve(*setup, L, est, pose, tension, taut, res, code)
+    else:
+        edges = np.linspace(0, m, threads + 1).round().astype(int)
+        with ThreadPoolExecutor(max_workers=threads) as pool:
+            jobs = [pool.submit(_exactfk.solve, *setup, L[a:b], est[a:b], pose[a:b],
+                                tension[a:b], taut[a:b], res[a:b], code[a:b])
+                    for a, b in zip(edges[:-1], edges[1:], strict=True)]
+            for job in jobs:
+                job.result()
+    out = {"pose": pose, "tension": tension, "taut": taut > 0.5, "residual": res,
+           "status": _CODES[code.astype(int)].astype("<U10")}
+    failed = np.flatnonzero(out["status"] == "failed")
+    if failed.size:
+        again = _solve_numpy(robot, L[failed], est[failed])
+        for key, value in again.items():
+            out[key][failed] = value
+    return out
+
+
+def _solve_numpy(robot: Robot, L: FloatArray, est: FloatArray) -> dict[str, NDArray]:
+    """The numpy path of :func:`solve_exact` (checked inputs)."""
+    m, n = L.shape
+    _, possible = lowest_point_in_balls(robot.anchors, outer_radii(robot, L))
+    pose, tension = np.full((m, 6), np.nan), np.full((m, n), np.nan)
+    taut, neutral, found = np.zeros((m, n), bool), np.zeros(m, bool), np.zeros(m, bool)
+    rows = np.flatnonzero(possible)
+    if rows.size:
+        starts = _starts(robot, L[rows], np.where(np.isfinite(est[rows]), est[rows], 0.0))
+        parts = _refine_lowest(robot, L[rows], starts)
+        for arr, part in zip((pose, tension, taut, neutral, found), parts, strict=True):
+            arr[rows] = part
+        lost = rows[~found[rows]]
+        if lost.size:
+            back = _slsqp_starts(robot, L[lost], starts[:, ~found[rows]])
+            again = np.all(np.isfinite(back[0]), axis=1)
+            if again.any():
+                parts = _refine_lowest(robot, L[lost[again]], back[:, again])
+                for arr, part in zip((pose, tension, taut, neutral, found), parts, strict=True):
+                    arr[lost[again]] = part
+    if neutral.any():
+        pose[neutral] = neutral_representative(robot, pose[neutral], L[neutral],
+                                               tension[neutral], taut[neutral])
+    status = np.where(found, np.where(neutral, "neutral", "exact"),
+                      np.where(possible, "failed", "infeasible")).astype("<U10")
+    pose = np.where(found[:, None], pose, np.where(possible[:, None], est, np.nan))
+    tension = np.where(found[:, None], tension, np.nan)
+    taut = taut & found[:, None]
+    res = np.full(m, np.nan)
+    if found.any():
+        res[found] = kkt.residual(robot, pose[found], L[found], tension[found])
+    return {"pose": pose, "tension": tension, "taut": taut, "residual": res, "status": status}
+
+
+def _turn(rot: FloatArray, axis: FloatArray, theta: FloatArray) -> FloatArray:
+    """``(m, 3, 3)`` rotations turned by ``theta`` (m,) about world ``axis`` (m, 3) unit."""
+    return kkt._expm_so3(axis * theta[:, None]) @ rot
+
+
+def _feasible(robot: Robot, c: FloatArray, rot: FloatArray, L: FloatArray,
+              taut: NDArray) -> NDArray:
+    """Poses keep every cable within its length and the taut ones at it (1e-9 m)."""
+    _, _, rho = kkt._cable_terms(robot, c, rot)
+    return np.all(rho <= L + 1e-9, axis=1) & np.all(~taut | (np.abs(rho - L) <= 1e-9), axis=1)
+
+
+def neutral_representative(robot: Robot, poses: FloatArray, L: FloatArray, tension: FloatArray,
+                           taut: NDArray) -> FloatArray:
+    """The most level feasible pose of each neutral family, ``(m, 6)``.
+
+    The neutral direction (the null vector of the reduced Hessian) of a family of minima that
+    turns the EE about an axis through its centre of mass keeps the centre of mass and the
+    taut cables' attachment points fixed; the representative is the turn about that axis that
+    maximises ``R[2, 2]`` (the EE's z axis closest to vertical), clipped by bisection to the
+    turns that keep every slack cable within its length. Families of another kind keep the
+    pose found.
+    """
+    c, rot = poses[:, :3], rotation(poses[:, 3:])
+    h, vh, rank = kkt._tangent_space(robot, c, rot, tension, taut)
+    out = poses.copy()
+    for j in range(len(poses)):
+        z = vh[j, int(rank[j]):]
+        if z.size == 0:
+            continue
+        _, vec = np.linalg.eigh(z @ h[j] @ z.T)
+        d = z.T @ vec[:, 0]
+        w = np.linalg.norm(d[3:])
+        if w < 1e-12 or np.linalg.norm(d[:3]) > _PURE_TURN * w:
+            continue
+        axis = (d[3:] / w)[None]
+        v = rot[j, :, 2]
+        kv = np.cross(axis[0], v)
+        theta = np.arctan2(kv[2], v[2] - axis[0, 2] * (axis[0] @ v))
+        lo, hi = 0.0, float(theta)
+        cj, rj, Lj, tj = c[j:j + 1], rot[j:j + 1], L[j:j + 1], taut[j:j + 1]
+        if not _feasible(robot, cj, _turn(rj, axis, np.array([hi])), Lj, tj)[0]:
+            for _ in range(_NEUTRAL_BISECTIONS):
+                mid = 0.5 * (lo + hi)
+                if _feasible(robot, cj, _turn(rj, axis, np.array([mid])), Lj, tj)[0]:
+                    lo = mid
+                else:
+                    hi = mid
+            hi = lo
+        out[j, 3:] = angles_from_rotation(_turn(rj, axis, np.array([hi]))[0])
+    return out
+
+
+_BOXES: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+def _training_box(model) -> tuple[FloatArray, FloatArray]:
+    """``(lo, hi)`` of the model's inputs over its training data (cached per model)."""
+    hit = _BOXES.get(model)
+    if hit is not None and hit[0] is model.models[0]:
+        return hit[1]
+    reg = model.models[0]  # the six regressors share their inputs
+    lo, scale = reg.input_offset_, reg.input_scale_
+    hi = lo + np.where(scale == 1.0, 0.0, scale)  # a constant input has scale 1 (lolimot)
+    tol = 1e-12 * np.maximum(np.abs(lo), 1.0)
+    box = (lo - tol, hi + tol)
+    _BOXES[model] = (reg, box)
+    return box
+
+
+def _extrapolated(model, L: FloatArray) -> NDArray:
+    """``(m,)`` bool: some model input lies outside the range it was fitted on.
+
+    Feature sets that hold the lengths are checked on them (cheap, and what a user can read
+    off a command); the ``trilateration`` set on its features.
+    """
+    lo, hi = _training_box(model)
+    n = L.shape[1]
+    if model.features in ("lengths", "trilateration+lengths"):
+        feats, lo, hi = L, lo[-n:], hi[-n:]
+    else:
+        feats = model._transform(L)
+    return np.any((feats < lo) | (feats > hi), axis=1)
+
+
+def _one_length_set(L: object, n: int) -> bool:
+    """A float64 ``(n,)`` array of finite positive lengths (the control loop's query)."""
+    return (type(L) is np.ndarray and L.shape == (n,) and L.dtype == np.float64
+            and all(0.0 < v < math.inf for v in L.tolist()))
+
+
+def _solve_one_c(model, L: FloatArray) -> FKSolution:
+    """One query on the compiled path with as little Python around it as possible (the
+    control loop's call): the same answer as the batch path."""
+    robot, n = model.robot, len(L)
+    est = model.predict(L)
+    pose, ten, taut = np.empty((1, 6)), np.empty((1, n)), np.empty((1, n))
+    res, code = np.empty(1), np.empty(1)
+    _exactfk.solve(*_c_setup(robot), L[None], est[None], pose, ten, taut, res, code)
+    status = STATUSES[int(code[0])]
+    if status == "failed":  # the numpy path's SLSQP safety net
+        out = _solve_numpy(robot, L[None], est[None])
+        pose, ten, res, status = out["pose"], out["tension"], out["residual"], out["status"][0]
+        taut = out["taut"]
+    lo, hi = _training_box(model)
+    if model.features == "trilateration":
+        extra = bool(_extrapolated(model, L[None])[0])
+    else:
+        extra = any(v < a or v > b for v, a, b in zip(L.tolist(), lo[-n:].tolist(),
+                                                      hi[-n:].tolist(), strict=True))
+    return FKSolution(pose[0], ten[0], np.asarray(taut[0]) > 0.5, float(res[0]), str(status),
+                      est, extra)
+
+
+def solve(model, lengths: ArrayLike, threads: int | None = None) -> FKSolution:
+    """Exact FK of an :class:`cablefk.learn.fk.FKModel` on its own robot (see module doc).
+
+    Args:
+        model: a fitted FK model whose file holds its robot.
+        lengths: ``(n,)`` or ``(m, n)`` cable lengths, m.
+        threads: threads of a batch (the learned estimate and the compiled refinement;
+            default :func:`cablefk.learn.kernel.default_threads`).
+
+    Returns:
+        :class:`FKSolution`; per-query fields are squeezed for ``(n,)`` lengths.
+    """
+    if model.robot is None:
+        raise ValueError("model: the FK model holds no robot, so its lengths cannot be solved "
+                         "exactly; fit it with robot=Robot(...) or load a model file saved "
+                         "with one")
+    model._check_fitted()
+    n = model.robot.n_cables
+    # Fast path (control loop): one checked float64 length set, straight to the refinement.
+    L = lengths if _one_length_set(lengths, n) else check_lengths(lengths, n, "lengths",
+                                                                    max_ndim=2)
+    if L.ndim == 1 and BACKEND == "c":
+        return _solve_one_c(model, np.ascontiguousarray(L, dtype=float))
+    if L.ndim == 1:
+        estimate = model.predict(L)[None]
+        out = _solve_numpy(model.robot, L[None], estimate)
+        return FKSolution(out["pose"][0], out["tension"][0], out["taut"][0],
+                          float(out["residual"][0]), str(out["status"][0]), estimate[0],
+                          bool(_extrapolated(model, L[None])[0]))
+    from cablefk.learn.kernel import default_threads
+
+    threads = default_threads() if threads is None else int(threads)
+    estimate = model.predict(L, threads)
+    out = solve_exact(model.robot, L, estimate, threads=threads)
+    return FKSolution(out["pose"], out["tension"], out["taut"], out["residual"], out["status"],
+                      estimate, _extrapolated(model, L))
