@@ -21,6 +21,8 @@ STREAMS: dict[str, int] = {
     "offmanifold_test": 52,           # off-manifold test samples (length noise)
     "offmanifold_train": 53,          # off-manifold training augmentation
     "learning_curves": 54,            # learning curves: the pool permutation, held-out splits
+    "fk_exact_cases": 61,             # fk_exact: the cases of every domain (lengths, noise)
+    "fk_exact_reference": 62,         # fk_exact: eq. 5 multi-start starts of the reference
     "uniqueness": 401,                # uniqueness study: chosen length sets, starts, releases
     "fk_methods": 402,                # performance_fk_methods: the timed samples
     "dataset_split": zlib.crc32(b"cablefk.dataset.split"),    # data.shards: train/test split

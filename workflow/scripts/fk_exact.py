@@ -10,15 +10,15 @@ import time
 import numpy as np
 import pandas as pd
 
+from cablefk import streams
 from cablefk.data.dataset import row_mask
 from cablefk.data.offmanifold import DOMAINS, domain_lengths
-from cablefk.files import rule_log, write_table
+from cablefk.files import rule_log, write_parquet, write_table
 from cablefk.learn import exact
 from cablefk.learn.fk import FKModel
 from cablefk.physics.statics import StaticsParams
 from cablefk.report import exact_fk
 
-STAGE = 61  # random stream of the cases
 COMMANDED = ["commanded_x", "commanded_y", "commanded_z"]
 BATCH_ROWS = 2000  # rows of the timed batched call (the cases repeated)
 
@@ -28,7 +28,8 @@ def main(sm) -> None:
     robot = model.robot
     frame = pd.read_parquet(sm.input.dataset)
     commanded = frame.loc[row_mask(frame, "test"), COMMANDED].to_numpy(dtype=float)
-    rng = np.random.default_rng(np.random.SeedSequence([sm.params.seed, STAGE]))
+    rng = streams.rng(sm.params.seed, "fk_exact_cases")
+    roots = streams.seed_sequence(sm.params.seed, "fk_exact_reference").spawn(len(DOMAINS))
     count = min(int(sm.params.exact_fk["cases_per_domain"]), len(commanded))
     params = StaticsParams.from_config(sm.params.statics)
     parts, eq5_s, all_L = [], [], []
@@ -36,7 +37,7 @@ def main(sm) -> None:
         L = domain_lengths(robot, commanded[rng.choice(len(commanded), count, replace=False)],
                            name, rng)
         ref, ref_status, ref_s = exact_fk.reference_equilibria(
-            robot, L, params, seed=sm.params.seed * 100 + k, workers=int(sm.threads))
+            robot, L, params, roots[k], workers=int(sm.threads))
         eq5_s.append(ref_s[ref_status != "infeasible"])
         seconds = []
         for row in L:  # one query at a time, as a controller asks
@@ -58,7 +59,7 @@ def main(sm) -> None:
     table = pd.DataFrame([exact_fk.domain_row(g) for _, g in cases.groupby("domain", sort=False)]
                          + [exact_fk.overall_row(cases)])
     # Wall times stay out of results/: two runs of one config give the same bytes there.
-    cases.drop(columns="seconds").to_parquet(sm.output.cases, index=False)
+    write_parquet(cases.drop(columns="seconds"), sm.output.cases)
     notes = f"""
     {count} cases per domain from commanded test positions (seeded), solved by the controller's
     FK model `{model.label}` (results/fk_model.json): `learned` is FKModel.predict, `exact`

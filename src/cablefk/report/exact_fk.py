@@ -130,9 +130,12 @@ def _reference_one(robot, params, task) -> tuple[FloatArray, str, float]:
     return res.pose, res.status, res.seconds
 
 
-def reference_equilibria(robot, lengths: ArrayLike, params, seed: int,
+def reference_equilibria(robot, lengths: ArrayLike, params, root: np.random.SeedSequence,
                          workers: int = 1) -> tuple[FloatArray, NDArray, FloatArray]:
     """Eq. 5 multi-start of each of ``(m, n)`` lengths, on ``workers`` processes.
+
+    Case ``k`` draws its random starts from ``root.spawn(m)[k]``, so the answer does not depend
+    on ``workers``.
 
     Returns:
         ``(poses (m, 6), statuses (m,), seconds (m,))``: poses NaN where none was found;
@@ -142,7 +145,7 @@ def reference_equilibria(robot, lengths: ArrayLike, params, seed: int,
     from functools import partial
 
     L = np.atleast_2d(np.asarray(lengths, dtype=float))
-    tasks = [(row, np.random.SeedSequence([seed, k])) for k, row in enumerate(L)]
+    tasks = list(zip(L, root.spawn(len(L)), strict=True))
     run = partial(_reference_one, robot, params)
     if workers > 1 and len(L) > 1:
         with ProcessPoolExecutor(max_workers=workers) as pool:
