@@ -379,6 +379,21 @@ def _pose_of(data: mujoco.MjData) -> FloatArray:
 _LIMIT_TENDON = int(mujoco.mjtConstraint.mjCNSTR_LIMIT_TENDON)
 
 
+#: A cable whose distance is at least its length less this (m) is guessed taut: a soft tendon
+#: limit that carries load is stretched past L_i, a slack cable is shorter.
+TAUT_TOLERANCE = 1e-7
+
+
+def taut_guess(distances: ArrayLike, lengths: ArrayLike) -> NDArray[np.bool_]:
+    """Cables guessed taut at rest: distance ``>= L - TAUT_TOLERANCE``, same shape as lengths.
+
+    Args:
+        distances: anchor-to-attachment distances (MuJoCo's tendon lengths), m.
+        lengths: the cable lengths ``L_i``, m (any shape broadcasting with ``distances``).
+    """
+    return np.asarray(distances, dtype=float) >= np.asarray(lengths, dtype=float) - TAUT_TOLERANCE
+
+
 def tendon_limit_forces(data: mujoco.MjData, n: int) -> FloatArray:
     """Tendon-limit constraint forces ``(n,)`` N of tendons ``0..n-1`` (0 for a slack one).
 
@@ -488,8 +503,7 @@ class Settler:
         return steps, "ok"
 
     def _taut_guess(self, lengths: FloatArray) -> NDArray:
-        # A soft tendon limit that carries load is stretched past L_i; slack ones are shorter.
-        return self.data.ten_length >= lengths - 1e-7
+        return taut_guess(self.data.ten_length, lengths)
 
     # -- public API -----------------------------------------------------------------------------
     def settle(self, lengths: ArrayLike, initial_pose: ArrayLike | None = None) -> SettleResult:
@@ -567,7 +581,7 @@ class Settler:
             prev = j
         raw = np.concatenate([raw_x[:, :3], angles_from_rotation(raw_x[:, 3:].reshape(m, 3, 3))],
                              axis=1)
-        taut = ten >= L - 1e-7  # a limit that carries load is stretched past L_i
+        taut = taut_guess(ten, L)
         good = status == "ok"
         pose, tension = np.full((m, 6), np.nan), np.full((m, n), np.nan)
         neutral = np.zeros(m, dtype=bool)

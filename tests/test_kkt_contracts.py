@@ -1,0 +1,136 @@
+"""The contracts of the KKT refinement (cablefk.physics.kkt) that decide what a rest pose is.
+
+Each test here was written against a bug planted by hand (docs/mutation.md): the second-order
+test that must reject an unstable equilibrium, the sign of the equilibrium residual, the
+active-set order, and the shift limits.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from cablefk.model.robot import Robot
+from cablefk.physics.kkt import refine, residual, swing_frequencies
+
+from .conftest import paper_robot
+
+ANCHOR_Z = 1.0
+LENGTH = 0.5
+ARM = 0.05  # attachment above the centre of mass, m
+
+
+def pendulum(arm: float = ARM) -> Robot:
+    """One cable whose attachment is ``arm`` m above the centre of mass."""
+    return Robot(anchors=[[0.0, 0.0, ANCHOR_Z]], attachments=[[0.0, 0.0, arm]], mass=0.5,
+                 inertia=[0.001, 0.001, 0.002])
+
+
+def upright_pose() -> np.ndarray:
+    """Rest pose of :func:`pendulum`: centre of mass L + arm below the anchor, level."""
+    return np.array([0.0, 0.0, ANCHOR_Z - LENGTH - ARM, 0.0, 0.0, 0.0])
+
+
+def inverted_pose() -> np.ndarray:
+    """The same cable length upside down: balanced (force and torque) but unstable."""
+    return np.array([0.0, 0.0, ANCHOR_Z - LENGTH + ARM, np.pi, 0.0, 0.0])
+
+
+def test_upright_pendulum_is_accepted_with_the_weight_as_tension():
+    robot = pendulum()
+    pose, tension, taut, ok, neutral = refine(robot, upright_pose(), [[LENGTH]], [[True]])
+    assert ok[0] and taut[0, 0]
+    np.testing.assert_allclose(pose[0, :3], upright_pose()[:3], atol=1e-9)
+    assert tension[0, 0] == pytest.approx(robot.weight, rel=1e-9)
+    # Spin about the cable leaves the height unchanged: a neutral minimum.
+    assert neutral[0]
+
+
+def test_inverted_pendulum_is_rejected_by_the_second_order_test():
+    """Balanced but a maximum of the height along both tilts: not a rest pose."""
+    robot = pendulum()
+    start = inverted_pose()
+    # It is an equilibrium (zero residual with tension m g) ...
+    assert residual(robot, start, [LENGTH], [robot.weight])[0] < 1e-9
+    # ... that the refinement must not accept.
+    _, tension, taut, ok, neutral = refine(robot, start, [[LENGTH]], [[True]])
+    assert not ok[0] and not neutral[0]
+    assert not taut[0].any() and np.all(tension[0] == 0.0)
+
+
+@pytest.mark.parametrize("tilt_deg", [0.0, 0.2])
+def test_inverted_pendulum_rejected_from_a_slightly_tilted_start(tilt_deg):
+    start = inverted_pose()
+    start[4] = np.radians(tilt_deg)
+    ok = refine(pendulum(), start, [[LENGTH]], [[True]], max_shift_deg=5.0)[3]
+    assert not ok[0]
+
+
+def test_saddle_of_the_papers_robot_is_rejected():
+    """Upside down the paper's EE has its attachments below the centre of mass: unstable."""
+    robot = paper_robot()
+    pose = np.array([0.0, 0.0, 0.1, 0.0, 0.0, 0.0])
+    flipped = pose.copy()
+    flipped[3] = np.pi
+    good = refine(robot, pose, robot.ik(pose)[None], np.ones((1, robot.n_cables), bool))
+    bad = refine(robot, flipped, robot.ik(flipped)[None], np.ones((1, robot.n_cables), bool))
+    assert good[3][0]
+    # Either the flipped lengths have no balanced pose near the start or it is not a minimum.
+    assert not bad[3][0]
+
+
+def test_residual_is_zero_at_a_known_equilibrium_and_one_without_tension():
+    robot = pendulum()
+    assert residual(robot, upright_pose(), [LENGTH], [robot.weight])[0] < 1e-12
+    # No tension: the whole weight is unbalanced, residual exactly 1 (|net force| / m g).
+    assert residual(robot, upright_pose(), [LENGTH], [0.0])[0] == pytest.approx(1.0)
+    # Twice the weight pulls up as much as the weight pulls down.
+    assert residual(robot, upright_pose(), [LENGTH], [2 * robot.weight])[0] == pytest.approx(1.0)
+
+
+def test_residual_measures_length_errors_in_millimetres():
+    robot = pendulum()
+    short = upright_pose()
+    short[2] += 2e-4  # taut cable 0.2 mm shorter than its length
+    assert residual(robot, short, [LENGTH], [robot.weight])[0] == pytest.approx(0.2, rel=1e-6)
+    # A slack cable may be shorter than its length, never longer.
+    assert residual(robot, short, [LENGTH], [0.0])[0] == pytest.approx(1.0)
+    long = upright_pose()
+    long[2] -= 3e-4
+    assert residual(robot, long, [LENGTH], [robot.weight])[0] == pytest.approx(0.3, rel=1e-6)
+
+
+def test_refined_poses_of_the_papers_robot_balance_exactly():
+    robot = paper_robot()
+    rng = np.random.default_rng(5)
+    poses = np.c_[rng.uniform(-0.05, 0.05, (6, 2)), rng.uniform(0.05, 0.15, 6),
+                  np.zeros((6, 3))]
+    lengths = robot.ik(poses)
+    out, tension, taut, ok, _ = refine(robot, poses, lengths, np.ones_like(lengths, bool),
+                                       max_shift=0.05, max_shift_deg=30.0)
+    assert ok.all()
+    assert np.all(tension >= 0) and np.all(tension[~taut] == 0)
+    assert residual(robot, out, lengths, tension).max() < 1e-8
+    # Slack cables are no longer than their lengths; taut ones exactly at them.
+    rho = robot.ik(out)
+    assert np.all(rho <= lengths + 1e-9)
+    np.testing.assert_allclose(rho[taut], lengths[taut], atol=1e-9)
+
+
+def test_shift_limits_bound_the_accepted_move():
+    """A start 3 mm off the rest pose is accepted with a 5 mm limit, refused with 1 mm."""
+    robot = pendulum(arm=0.0)  # point-like: the angles do not matter
+    start = np.array([0.003, 0.0, ANCHOR_Z - np.sqrt(LENGTH**2 - 0.003**2), 0.0, 0.0, 0.0])
+    near = refine(robot, start, [[LENGTH]], [[True]], max_shift=0.005)
+    far = refine(robot, start, [[LENGTH]], [[True]], max_shift=0.001)
+    assert near[3][0] and not far[3][0]
+    np.testing.assert_allclose(near[0][0, :3], [0, 0, ANCHOR_Z - LENGTH], atol=1e-9)
+
+
+def test_swing_frequency_of_the_upright_pendulum():
+    """Small swings of a point mass on a cable of length l: omega = sqrt(g / l)."""
+    robot = Robot(anchors=[[0.0, 0.0, ANCHOR_Z]], attachments=[[0.0, 0.0, 0.0]], mass=0.5,
+                  inertia=[1e-9, 1e-9, 1e-9])
+    pose = np.array([0.0, 0.0, ANCHOR_Z - LENGTH, 0.0, 0.0, 0.0])
+    omega = swing_frequencies(robot, pose, [robot.weight], [True])
+    assert omega[-1] == pytest.approx(np.sqrt(robot.gravity / LENGTH), rel=1e-6)

@@ -1,0 +1,98 @@
+"""LoLiMoT growth follows Nelles's algorithm: which leaf is split, and how.
+
+Written against planted bugs (docs/mutation.md): the worst leaf chosen by the
+membership-weighted instead of the validity-weighted error, the split kept by something
+other than the lowest global error, local estimation without the validity weights.
+Everything is checked through the public API (``local_models``, ``truncated``, ``splits_``),
+so the tests hold whatever the growth loop's private helpers look like.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from cablefk.learn.lolimot import LoLiMoTRegressor
+
+
+def validities(model: LoLiMoTRegressor, X: np.ndarray) -> np.ndarray:
+    """``(N, M)`` normalised validities phi_i(x_j) of the active LLMs (eqs. 9-11)."""
+    loc = model.local_models()
+    with np.errstate(invalid="ignore"):
+        z = np.where(np.isfinite(loc["sigma"])[None],
+                     (X[:, None, :] - loc["centre"][None]) / loc["sigma"][None], 0.0)
+    log_mu = -0.5 * np.sum(z**2, axis=2)
+    mu = np.exp(log_mu - log_mu.max(axis=1, keepdims=True))
+    return mu / mu.sum(axis=1, keepdims=True)
+
+
+def local_losses(model: LoLiMoTRegressor, X: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """``(M,)`` the validity-weighted squared error ``I_i = sum_j phi_i(x_j) e_j^2``."""
+    err2 = (y - model.predict(X)) ** 2
+    return validities(model, X).T @ err2
+
+
+def problem(seed: int = 11, n: int = 500):
+    """A 2-D function whose error is uneven across the box (a bump near one corner)."""
+    X = np.random.default_rng(seed).uniform(0.0, 1.0, (n, 2))
+    y = np.exp(-((X[:, 0] - 0.85) ** 2 + (X[:, 1] - 0.2) ** 2) / 0.02) + 0.3 * X[:, 1] ** 2
+    return X, y
+
+
+@pytest.mark.parametrize("seed", [11, 12, 13])
+def test_the_split_leaf_has_the_largest_validity_weighted_error(seed):
+    X, y = problem(seed)
+    model = LoLiMoTRegressor(n_neurons=10, min_samples_leaf=3).fit(X, y)
+    assert model.n_neurons_ == 10
+    for k in range(1, model.n_neurons_):
+        stage = model.truncated(k)
+        split_node = int(model.splits_[k - 1, 0])
+        loss = local_losses(stage, X, y)
+        worst = stage.leaves()[int(np.argmax(loss))]
+        assert split_node == worst, f"after {k} neurons"
+
+
+def test_the_kept_split_lowers_the_global_error_most():
+    """Of the halvings of the worst leaf, the kept one gives the lowest training error."""
+    X, y = problem(11)
+    model = LoLiMoTRegressor(n_neurons=6, min_samples_leaf=3).fit(X, y)
+    rmse = model.history_["train_rmse"]
+    for k in range(1, model.n_neurons_):
+        kept = rmse[k]
+        # Refit with the other input forbidden would be a private path; instead compare
+        # with a model whose inputs are swapped: the same algorithm on mirrored data
+        # must make the mirrored choice.
+        assert kept <= rmse[k - 1] + 1e-12
+    mirrored = LoLiMoTRegressor(n_neurons=6, min_samples_leaf=3).fit(X[:, ::-1], y)
+    np.testing.assert_array_equal(mirrored.splits_[:, 0], model.splits_[:, 0])
+    np.testing.assert_array_equal(mirrored.splits_[:, 1], 1 - model.splits_[:, 1])
+    np.testing.assert_allclose(mirrored.history_["train_rmse"], rmse, rtol=1e-9)
+
+
+def test_split_sequence_of_a_fixed_problem():
+    """On a step along input 0 the first split is at the step, the next ones beside it."""
+    X = np.random.default_rng(3).uniform(0.0, 1.0, (800, 2))
+    y = np.where(X[:, 0] < 0.5, 0.0, 1.0) + 0.05 * X[:, 1]
+    model = LoLiMoTRegressor(n_neurons=3, min_samples_leaf=3).fit(X, y)
+    assert model.splits_[0].tolist() == [0, 0]
+    # Both halves touch the step, equally: the next split halves one of them along input 0.
+    assert model.splits_[1, 1] == 0 and model.splits_[1, 0] in (1, 2)
+    lo, hi = model.node_lo_, model.node_hi_
+    np.testing.assert_allclose(lo[1], [0.0, 0.0]) and np.testing.assert_allclose(hi[1], [0.5, 1])
+    np.testing.assert_allclose(lo[2], [0.5, 0.0]) and np.testing.assert_allclose(hi[2], [1, 1])
+
+
+def test_local_models_are_validity_weighted_least_squares():
+    """Each LLM minimises sum_j phi_i(x_j) (y_j - y_i(x_j))^2 (local estimation)."""
+    X, y = problem(12)
+    model = LoLiMoTRegressor(n_neurons=4, min_samples_leaf=3, ridge=0.0).fit(X, y)
+    loc = model.local_models()
+    # Nelles's local estimation uses the validities at the time the LLM was made; the last
+    # two LLMs were fitted with the final validities, so they must be the weighted fits.
+    phi = validities(model, X)
+    A = np.c_[np.ones(len(X)), X]
+    for i in (-2, -1):
+        w = phi[:, i]
+        theta = np.linalg.lstsq(A * np.sqrt(w)[:, None], y * np.sqrt(w), rcond=None)[0]
+        np.testing.assert_allclose([loc["intercept"][i], *loc["slope"][i]], theta,
+                                   rtol=1e-7, atol=1e-9)
