@@ -134,3 +134,32 @@ def test_swing_frequency_of_the_upright_pendulum():
     pose = np.array([0.0, 0.0, ANCHOR_Z - LENGTH, 0.0, 0.0, 0.0])
     omega = swing_frequencies(robot, pose, [robot.weight], [True])
     assert omega[-1] == pytest.approx(np.sqrt(robot.gravity / LENGTH), rel=1e-6)
+
+
+# Starts of the paper's robot, every cable guessed taut, from which the all-taut Newton
+# solution has more than one negative tension: dropping the most negative one first (the
+# active-set rule) ends at the lowest equilibrium; dropping another first does not.
+# Found by search over random poses and lengths (docs/mutation.md).
+ACTIVE_SET_CASES = [
+    ([0.056201, -0.054382, 0.131728, -0.291614, 0.048649, -0.174459],
+     [0.372739, 0.320607, 0.226353, 0.254187], [False, True, True, True]),
+    ([0.073891, -0.064619, 0.13203, -0.006308, 0.259495, 0.018617],
+     [0.3588, 0.319508, 0.195568, 0.287851], [True, True, True, False]),
+    ([-0.044314, 0.063232, 0.134858, 0.297444, 0.193753, 0.273328],
+     [0.229519, 0.251889, 0.329435, 0.336316], [True, True, True, False]),
+]
+
+
+@pytest.mark.parametrize("start, lengths, taut", ACTIVE_SET_CASES)
+def test_active_set_drops_the_most_negative_tension_first(start, lengths, taut):
+    from cablefk.physics.statics import lowest_equilibrium
+
+    robot = paper_robot()
+    pose, tension, got_taut, ok, neutral = refine(
+        robot, start, [lengths], np.ones((1, 4), bool), max_shift=1.0, max_shift_deg=180.0)
+    assert ok[0] and not neutral[0]
+    assert got_taut[0].tolist() == taut
+    lowest = lowest_equilibrium(robot, lengths, seed=0)
+    assert lowest.taut.tolist() == taut
+    np.testing.assert_allclose(pose[0], lowest.pose, atol=1e-4)
+    assert residual(robot, pose, [lengths], tension)[0] < 1e-8
