@@ -5,7 +5,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 CORES  ?= all
 
-.PHONY: reproduce test lint report clean-results venv
+.PHONY: reproduce test lint report clean-results venv mutation
 
 venv: $(STAMP)
 
@@ -42,3 +42,14 @@ lint: $(STAMP)
 
 clean-results:
 	rm -rf results .snakemake
+
+# Mutation testing (docs/mutation.md): slow, so never part of `make test`. mutmut comes from
+# its own lock; [tool.mutmut] in pyproject.toml names the modules and the fast tests it runs.
+# MUTANTS narrows the run to mutant-name globs (e.g. MUTANTS='cablefk.report.comparison*');
+# MUTATION_JOBS workers, each niced, one by default: the machine is shared.
+MUTANTS       ?=
+MUTATION_JOBS ?= 1
+mutation: $(STAMP) requirements-mutation.lock
+	$(BIN)/python -m pip install --quiet --progress-bar off -r requirements-mutation.lock
+	OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 nice -n 15 $(BIN)/mutmut run --max-children $(MUTATION_JOBS) $(MUTANTS)
+	$(BIN)/mutmut results

@@ -110,3 +110,52 @@ def test_biggest_differences_rank_by_log_ratio():
     top = biggest_differences(table, k=2)
     assert list(top["id"]) == ["c", "b"]
     assert top["ratio"].tolist() == pytest.approx([100.0, 0.1])
+
+
+def test_rows_carry_every_field_of_their_spec(tmp_path, monkeypatch):
+    pd.DataFrame({"v": [3.0]}).to_csv(tmp_path / "t.csv", index=False)
+    published = pd.DataFrame({"id": ["a", "hw", "blank"], "value": [2.0, 7.0, ""],
+                              "unit": ["mm", "s", "-"]}, dtype=object)
+    specs = {"a": {"source": "t.csv", "column": "v", "tolerance": 0.5},
+             "hw": {"not_reproducible": "hardware"},
+             "blank": {"source": "t.csv", "column": "v", "claim": {"op": ">", "threshold": 1}}}
+    monkeypatch.chdir(tmp_path)  # the default run directory is the working directory
+    table = compare(published, specs, {})
+    assert list(table.columns) == ["id", "published", "ours", "unit", "verdict", "tolerance",
+                                   "note"]
+    rows = table.to_dict("records")
+    assert rows[0] == {"id": "a", "published": 2.0, "ours": 3.0, "unit": "mm",
+                       "verdict": "differs", "tolerance": "±0.5", "note": ""}
+    assert math.isnan(rows[1].pop("ours")) and math.isnan(rows[2].pop("published"))
+    assert rows[1] == {"id": "hw", "published": 7.0, "unit": "s",
+                       "verdict": "not reproducible here", "tolerance": "", "note": "hardware"}
+    assert rows[2] == {"id": "blank", "ours": 3.0, "unit": "-", "verdict": "reproduced",
+                       "tolerance": "claim holds if ours > 1", "note": ""}
+
+
+def test_a_published_id_without_spec_is_named():
+    published = pd.DataFrame({"id": ["a", "b"], "value": [1.0, 2.0], "unit": ["-", "-"]})
+    with pytest.raises(KeyError, match=r"no spec for published ids \['b'\]"):
+        compare(published, {"a": {"not_reproducible": "x"}}, {})
+
+
+def test_empty_filter_error_names_the_filter():
+    read = table_reader({"t.csv": pd.DataFrame({"k": ["a"], "v": [1.0]})})
+    with pytest.raises(ValueError, match=r"no row of t.csv matches \{'k': 'zz'\}"):
+        our_value({"source": "t.csv", "where": {"k": "zz"}, "column": "v"}, {}, read)
+
+
+def test_nested_specs_read_tables_and_config():
+    read = table_reader({"t.csv": pd.DataFrame({"v": [6.0]}), "u.csv": pd.DataFrame({"w": [2.0]})})
+    spec = {"source": "config:a", "times": {"source": "u.csv", "column": "w"},
+            "divide_by": {"source": "config:b"}}
+    assert our_value(spec, {"a": 3.0, "b": 4.0}, read) == pytest.approx(3.0 * 2.0 / 4.0)
+
+
+def test_biggest_differences_defaults_to_five_and_puts_a_zero_value_first():
+    table = pd.DataFrame({"id": list("abcdefg"), "published": [10.0] * 5 + [0.5, 0.0],
+                          "ours": [11.0, 12.0, 13.0, 14.0, 0.0, 0.05, 5.0],
+                          "unit": "-", "verdict": "differs"})
+    top = biggest_differences(table)
+    # Zero published is left out; ours = 0 is the largest gap; 0.5 published is kept.
+    assert list(top["id"]) == ["e", "f", "d", "c", "b"]
