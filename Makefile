@@ -52,4 +52,4 @@ MUTATION_JOBS ?= 1
 mutation: $(STAMP) requirements-mutation.lock
 	$(BIN)/python -m pip install --quiet --progress-bar off -r requirements-mutation.lock
 	OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 nice -n 15 $(BIN)/mutmut run --max-children $(MUTATION_JOBS) $(MUTANTS)
-	$(BIN)/mutmut results
+	$(BIN)/python tests/mutation_score.py mutants

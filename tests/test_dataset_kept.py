@@ -71,7 +71,7 @@ def test_row_mask_by_split_with_and_without_the_angle_test():
     np.testing.assert_allclose(P, [[0.01, 0.02, 0.1, 0, 0, 0]])
     with pytest.raises(ValueError, match="split"):
         dataset.row_mask(f, "validation")
-    with pytest.raises(ValueError, match="'split' column"):
+    with pytest.raises(ValueError, match="^dataset: no 'split' column$"):
         dataset.row_mask(f.drop(columns="split"), "train")
 
 
@@ -80,8 +80,32 @@ def test_cable_count_and_columns():
     assert dataset.n_cables(f) == 2
     with pytest.raises(ValueError, match="missing"):
         dataset.n_cables(f.rename(columns={"l1": "l3"}))
-    with pytest.raises(ValueError, match="no cable-length"):
+    with pytest.raises(ValueError, match=r"^dataset: no cable-length columns l1\.\.ln$"):
         dataset.n_cables(f.drop(columns=["l1", "l2"]))
-    assert dataset.columns(2)[:8] == ["l1", "l2", "x", "y", "z", "alpha", "beta", "gamma"]
-    assert dataset.columns(2)[8:11] == ["n_taut", "tension1", "tension2"]
-    assert dataset.columns(2)[-1] == "split"
+    assert dataset.columns(2) == [
+        "l1", "l2", "x", "y", "z", "alpha", "beta", "gamma", "n_taut", "tension1", "tension2",
+        "converged", "residual", "neutral", "steps", "status", "sweep", "commanded_x",
+        "commanded_y", "commanded_z", "split"]
+    # Other columns ending in digits are not cables.
+    assert dataset.n_cables(f.assign(s1=1.0, t2=2.0)) == 2
+
+
+def test_masks_are_boolean_and_arrays_float_whatever_the_column_dtypes():
+    """0/1 converged flags, integer lengths, object columns (a CSV with blanks) all work."""
+    f = frame(np.zeros((3, 3)), converged=[1, 0, 1])
+    f["converged"] = f["converged"].astype(int)
+    f["l1"] = [1, 2, 3]
+    f["x"] = pd.Series([0.01, 0.02, None], dtype=object)
+    f["alpha"] = pd.Series([0.0, 0.0, 0.1], dtype=object)
+    kept = dataset.kept_mask(f, LIMIT_DEG)
+    assert kept.dtype == bool and kept.tolist() == [True, False, False]
+    assert dataset.converged_mask(f).dtype == bool
+    L, P = dataset.dataset_arrays(f.assign(x=0.01), None, LIMIT_DEG)
+    assert L.dtype == np.float64 and P.dtype == np.float64
+    assert L.tolist() == [[1.0, 0.4], [3.0, 0.4]]
+
+
+def test_one_nan_length_drops_only_its_row():
+    f = frame(np.zeros((3, 3)), lengths=[0.3, np.nan, 0.3], split=["train"] * 3)
+    assert dataset.row_mask(f, "train").tolist() == [True, False, True]
+    assert dataset.row_mask(f).tolist() == [True, False, True]
