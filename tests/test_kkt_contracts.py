@@ -163,3 +163,15 @@ def test_active_set_drops_the_most_negative_tension_first(start, lengths, taut):
     assert lowest.taut.tolist() == taut
     np.testing.assert_allclose(pose[0], lowest.pose, atol=1e-4)
     assert residual(robot, pose, [lengths], tension)[0] < 1e-8
+
+
+def test_six_independent_taut_cables_leave_no_swing():
+    """Six cables whose wrenches span all six directions fix the pose: no frequencies."""
+    ang = np.radians([0, 60, 120, 180, 240, 300])
+    anchors = np.c_[0.4 * np.cos(ang), 0.4 * np.sin(ang), np.full(6, 0.5)]
+    att_ang = ang + np.radians([20, -20, 20, -20, 20, -20])
+    attachments = np.c_[0.05 * np.cos(att_ang), 0.05 * np.sin(att_ang), np.zeros(6)]
+    robot = Robot(anchors=anchors, attachments=attachments, mass=1.0, inertia=[0.01] * 3)
+    omega = swing_frequencies(robot, np.zeros(6), np.ones(6), np.ones(6, bool))
+    assert omega.shape == (0,)
+    assert swing_frequencies(robot, np.zeros(6), np.ones(6), np.ones(6, bool)[::-1]).size == 0
