@@ -175,3 +175,53 @@ def test_six_independent_taut_cables_leave_no_swing():
     omega = swing_frequencies(robot, np.zeros(6), np.ones(6), np.ones(6, bool))
     assert omega.shape == (0,)
     assert swing_frequencies(robot, np.zeros(6), np.ones(6), np.ones(6, bool)[::-1]).size == 0
+
+
+def test_residual_counts_the_length_error_of_a_lightly_loaded_taut_cable():
+    """Taut means any positive tension, however small (here 0.05 kg hangs from it)."""
+    robot = Robot(anchors=[[0.0, 0.0, ANCHOR_Z]], attachments=[[0.0, 0.0, 0.0]], mass=0.05,
+                  inertia=[1e-6] * 3)
+    short = np.array([0.0, 0.0, ANCHOR_Z - LENGTH + 2e-4, 0.0, 0.0, 0.0])
+    assert robot.weight < 1.0
+    assert residual(robot, short, [LENGTH], [robot.weight])[0] == pytest.approx(0.2, rel=1e-6)
+
+
+@pytest.mark.parametrize("arm", [[0.0, 1e-3, 0.0], [1e-3, 0.0, 0.0]])
+def test_residual_scales_torques_by_weight_times_a_millimetre(arm):
+    """A vertical cable 1 mm beside the centre of mass carrying the weight: torque m g 1 mm."""
+    robot = Robot(anchors=[[arm[0], arm[1], ANCHOR_Z]], attachments=[arm], mass=0.5,
+                  inertia=[0.001] * 3)
+    pose = np.array([0.0, 0.0, ANCHOR_Z - LENGTH, 0.0, 0.0, 0.0])
+    assert residual(robot, pose, [LENGTH], [robot.weight])[0] == pytest.approx(1.0, rel=1e-9)
+
+
+def strict_start(turn_deg: float = 0.0, move_mm: float = 0.0):
+    """All-taut rest pose of the paper's robot (strict minimum) and a start off it."""
+    robot = paper_robot()
+    rest = np.array([0.0, 0.0, 0.1, 0.0, 0.0, 0.0])
+    start = rest.copy()
+    start[4] += np.radians(turn_deg)
+    start[0] += move_mm * 1e-3
+    return robot, rest, start, robot.ik(rest)[None]
+
+
+@pytest.mark.parametrize("turn_deg, move_mm, accepted", [
+    (0.6, 0.0, True), (1.5, 0.0, False), (0.0, 0.6, True), (0.0, 1.5, False)])
+def test_default_shift_limits_are_one_millimetre_and_one_degree(turn_deg, move_mm, accepted):
+    robot, rest, start, lengths = strict_start(turn_deg, move_mm)
+    pose, _, taut, ok, neutral = refine(robot, start, lengths, np.ones_like(lengths, bool))
+    assert ok[0] == accepted
+    if accepted:
+        assert not neutral[0] and taut[0].all()
+        np.testing.assert_allclose(pose[0], rest, atol=1e-9)
+
+
+def test_taut_flags_as_integers_and_a_bad_row_leave_the_others_alone():
+    robot, rest, start, lengths = strict_start(0.3)
+    starts = np.vstack([start, np.full(6, np.nan), start])
+    L = np.repeat(lengths, 3, axis=0)
+    as_bool = refine(robot, starts, L, np.ones((3, 4), bool))
+    as_int = refine(robot, starts, L, np.ones((3, 4), int))
+    assert as_bool[3].tolist() == [True, False, True]
+    for a, b in zip(as_bool, as_int, strict=True):
+        np.testing.assert_array_equal(a, b)

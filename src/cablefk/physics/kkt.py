@@ -232,11 +232,15 @@ def refine(robot: Robot, poses: ArrayLike, lengths: ArrayLike, taut: ArrayLike,
         todo[rows[done]] = False
         todo[rows[~newton_ok]] = False
         todo &= active.any(axis=1)
-    second, _ = _second_order(robot, c_out, rot_out, lam_out, active)
+    # Rows with a non-finite input pose were never refined (not ok): the test, an SVD,
+    # would fail on them.
+    fin = np.all(np.isfinite(c_out), axis=1) & np.all(np.isfinite(rot_out), axis=(1, 2))
+    second, strict = np.zeros(m, dtype=bool), np.zeros(m, dtype=bool)
+    second[fin] = _second_order(robot, c_out[fin], rot_out[fin], lam_out[fin], active[fin])[0]
     # Strictness on the loaded cables only: a cable at its length without tension does not
     # fix the angles (the end of a neutral segment of minima is itself neutral).
     loaded = active & (lam_out > tol_t)
-    _, strict = _second_order(robot, c_out, rot_out, lam_out, loaded)
+    strict[fin] = _second_order(robot, c_out[fin], rot_out[fin], lam_out[fin], loaded[fin])[1]
     ok &= second
     shift = np.linalg.norm(c_out - p0[:, :3], axis=1)
     turn = np.degrees(_rotation_angle(np.swapaxes(rot0, 1, 2) @ rot_out))
