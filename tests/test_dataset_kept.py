@@ -95,11 +95,13 @@ def test_masks_are_boolean_and_arrays_float_whatever_the_column_dtypes():
     f = frame(np.zeros((3, 3)), converged=[1, 0, 1])
     f["converged"] = f["converged"].astype(int)
     f["l1"] = [1, 2, 3]
+    f["l2"] = pd.Series([0.4, 0.4, 0.4], dtype=object)
     f["x"] = pd.Series([0.01, 0.02, None], dtype=object)
     f["alpha"] = pd.Series([0.0, 0.0, 0.1], dtype=object)
     kept = dataset.kept_mask(f, LIMIT_DEG)
     assert kept.dtype == bool and kept.tolist() == [True, False, False]
     assert dataset.converged_mask(f).dtype == bool
+    assert dataset.row_mask(f).tolist() == [True, False, False]
     L, P = dataset.dataset_arrays(f.assign(x=0.01), None, LIMIT_DEG)
     assert L.dtype == np.float64 and P.dtype == np.float64
     assert L.tolist() == [[1.0, 0.4], [3.0, 0.4]]

@@ -52,17 +52,12 @@ def test_the_split_leaf_has_the_largest_validity_weighted_error(seed):
         assert split_node == worst, f"after {k} neurons"
 
 
-def test_the_kept_split_lowers_the_global_error_most():
-    """Of the halvings of the worst leaf, the kept one gives the lowest training error."""
+def test_growth_does_not_depend_on_the_order_of_the_inputs():
+    """Swapping the inputs swaps the split inputs and changes nothing else."""
     X, y = problem(11)
     model = LoLiMoTRegressor(n_neurons=6, min_samples_leaf=3).fit(X, y)
     rmse = model.history_["train_rmse"]
-    for k in range(1, model.n_neurons_):
-        kept = rmse[k]
-        # Refit with the other input forbidden would be a private path; instead compare
-        # with a model whose inputs are swapped: the same algorithm on mirrored data
-        # must make the mirrored choice.
-        assert kept <= rmse[k - 1] + 1e-12
+    assert np.all(np.diff(rmse) < 0)
     mirrored = LoLiMoTRegressor(n_neurons=6, min_samples_leaf=3).fit(X[:, ::-1], y)
     np.testing.assert_array_equal(mirrored.splits_[:, 0], model.splits_[:, 0])
     np.testing.assert_array_equal(mirrored.splits_[:, 1], 1 - model.splits_[:, 1])
