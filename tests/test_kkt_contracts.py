@@ -165,13 +165,35 @@ def test_active_set_drops_the_most_negative_tension_first(start, lengths, taut):
     assert residual(robot, pose, [lengths], tension)[0] < 1e-8
 
 
-def test_six_independent_taut_cables_leave_no_swing():
-    """Six cables whose wrenches span all six directions fix the pose: no frequencies."""
+def six_cable_robot() -> Robot:
+    """Six cables whose wrenches span all six directions at the level pose at the origin."""
     ang = np.radians([0, 60, 120, 180, 240, 300])
     anchors = np.c_[0.4 * np.cos(ang), 0.4 * np.sin(ang), np.full(6, 0.5)]
     att_ang = ang + np.radians([20, -20, 20, -20, 20, -20])
     attachments = np.c_[0.05 * np.cos(att_ang), 0.05 * np.sin(att_ang), np.zeros(6)]
-    robot = Robot(anchors=anchors, attachments=attachments, mass=1.0, inertia=[0.01] * 3)
+    return Robot(anchors=anchors, attachments=attachments, mass=1.0, inertia=[0.01] * 3)
+
+
+def test_a_fully_constrained_pose_is_a_strict_minimum():
+    """Rank 6: no tangent space left, nothing to test, the pose is accepted and not neutral."""
+    robot = six_cable_robot()
+    rest = np.zeros(6)
+    pose, tension, taut, ok, neutral = refine(robot, rest, robot.ik(rest)[None],
+                                              np.ones((1, 6), bool))
+    assert ok[0] and not neutral[0] and taut[0].all() and np.all(tension > 0)
+    np.testing.assert_allclose(pose[0], rest, atol=1e-12)
+
+
+def test_stable_and_unstable_samples_in_one_batch_are_judged_apart():
+    robot = pendulum()
+    out = refine(robot, np.vstack([upright_pose(), inverted_pose(), upright_pose()]),
+                 np.full((3, 1), LENGTH), np.ones((3, 1), bool))
+    assert out[3].tolist() == [True, False, True]
+    assert out[4].tolist() == [True, False, True]
+
+
+def test_six_independent_taut_cables_leave_no_swing():
+    robot = six_cable_robot()
     omega = swing_frequencies(robot, np.zeros(6), np.ones(6), np.ones(6, bool))
     assert omega.shape == (0,)
     assert swing_frequencies(robot, np.zeros(6), np.ones(6), np.ones(6, bool)[::-1]).size == 0
