@@ -35,7 +35,8 @@ def function_table(meta: Path) -> str:
     codes = json.loads(meta.read_text()).get("exit_code_by_key", {})
     groups: dict[str, Counter] = {}
     for key, code in codes.items():
-        name = key.rsplit(".", 1)[-1].split("__mutmut_")[0].removeprefix("x_")
+        name = key.rsplit(".", 1)[-1].split("__mutmut_")[0]
+        name = name.removeprefix("x_").removeprefix("x\u01c1")
         kind = ("unchecked" if code is None else "killed" if code in KILLED
                 else "survived" if code in SURVIVED else "no_tests" if code in NO_TESTS
                 else "other")

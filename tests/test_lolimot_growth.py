@@ -91,3 +91,64 @@ def test_local_models_are_validity_weighted_least_squares():
         theta = np.linalg.lstsq(A * np.sqrt(w)[:, None], y * np.sqrt(w), rcond=None)[0]
         np.testing.assert_allclose([loc["intercept"][i], *loc["slope"][i]], theta,
                                    rtol=1e-7, atol=1e-9)
+
+
+def test_a_halving_with_too_few_samples_on_either_side_is_not_admissible():
+    """Two samples above the middle of input 0: with min_samples_leaf=3 only input 1 splits."""
+    rng = np.random.default_rng(8)
+    X = np.c_[np.r_[rng.uniform(0.0, 0.4, 200), 1.0, 0.9], rng.uniform(0.0, 1.0, 202)]
+    y = X[:, 0] ** 2
+    model = LoLiMoTRegressor(n_neurons=2, min_samples_leaf=3).fit(X, y)
+    assert model.splits_.tolist() == [[0, 1]]
+    assert LoLiMoTRegressor(n_neurons=2, min_samples_leaf=2).fit(X, y).splits_.tolist() == [
+        [0, 0]]
+
+
+def trial_sse(model: LoLiMoTRegressor, X: np.ndarray, y: np.ndarray, leaf: int,
+              dim: int) -> float:
+    """Training SSE after halving ``leaf`` along ``dim`` (eqs. 7-11, Nelles's local estimation).
+
+    Written from the documented algorithm, on the public fitted state: the other LLMs keep
+    their parameters; the two new ones are validity-weighted least-squares fits.
+    """
+    U = (X - model.input_offset_) / model.input_scale_
+    k = model.k_sigma
+
+    def mu(lo, hi):
+        width = k * (hi - lo)
+        inv = np.divide(1.0, width, out=np.zeros_like(width), where=width > 0)
+        return np.exp(-0.5 * np.sum(((U - 0.5 * (lo + hi)) * inv) ** 2, axis=1))
+
+    def llm(coef, lo, hi):
+        return coef[0] + (U - 0.5 * (lo + hi)) @ coef[1:]
+
+    leaves = [i for i in model.leaves() if i != leaf]
+    lo, hi = model.node_lo_[leaf], model.node_hi_[leaf]
+    mid = 0.5 * (lo[dim] + hi[dim])
+    lo_b, hi_a = lo.copy(), hi.copy()
+    hi_a[dim], lo_b[dim] = mid, mid
+    kids = [(lo, hi_a), (lo_b, hi)]
+    mus = [mu(model.node_lo_[i], model.node_hi_[i]) for i in leaves] + [mu(a, b) for a, b in kids]
+    den = np.sum(mus, axis=0)
+    num = sum(m * llm(model.node_coef_[i], model.node_lo_[i], model.node_hi_[i])
+              for m, i in zip(mus, leaves, strict=False))
+    A = np.c_[np.ones(len(U)), U]
+    for m in mus[-2:]:
+        w = m / den
+        theta = np.linalg.solve((A * w[:, None]).T @ A, (A * w[:, None]).T @ y)
+        num = num + m * (A @ theta)
+    return float(np.sum((y - num / den) ** 2))
+
+
+@pytest.mark.parametrize("seed", [11, 13])
+def test_the_kept_halving_lowers_the_global_error_most(seed):
+    X, y = problem(seed)
+    model = LoLiMoTRegressor(n_neurons=6, min_samples_leaf=3, ridge=0.0).fit(X, y)
+    for k in range(1, model.n_neurons_):
+        stage = model.truncated(k)
+        leaf, dim = (int(v) for v in model.splits_[k - 1])
+        sse = [trial_sse(stage, X, y, leaf, d) for d in range(X.shape[1])]
+        assert int(np.argmin(sse)) == dim, f"split {k}: {sse}"
+        # ... and that SSE is the one recorded after the split.
+        assert model.history_["train_rmse"][k] == pytest.approx(np.sqrt(sse[dim] / len(y)),
+                                                               rel=1e-6)
