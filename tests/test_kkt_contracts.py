@@ -240,10 +240,18 @@ def test_default_shift_limits_are_one_millimetre_and_one_degree(turn_deg, move_m
 
 def test_taut_flags_as_integers_and_a_bad_row_leave_the_others_alone():
     robot, rest, start, lengths = strict_start(0.3)
-    starts = np.vstack([start, np.full(6, np.nan), start])
-    L = np.repeat(lengths, 3, axis=0)
-    as_bool = refine(robot, starts, L, np.ones((3, 4), bool))
-    as_int = refine(robot, starts, L, np.ones((3, 4), int))
-    assert as_bool[3].tolist() == [True, False, True]
+    starts = np.vstack([start, np.full(6, np.nan), start, [np.nan, *start[1:]]])
+    L = np.repeat(lengths, 4, axis=0)
+    as_bool = refine(robot, starts, L, np.ones((4, 4), bool))
+    as_int = refine(robot, starts, L, np.ones((4, 4), int))
+    assert as_bool[3].tolist() == [True, False, True, False]
     for a, b in zip(as_bool, as_int, strict=True):
         np.testing.assert_array_equal(a, b)
+
+
+def test_a_start_without_taut_cables_is_not_refined_and_not_ok():
+    """Nothing to solve for: the input pose comes back, not accepted, with no tension."""
+    robot, rest, start, lengths = strict_start(0.3)
+    pose, tension, taut, ok, neutral = refine(robot, start, lengths, np.zeros((1, 4), bool))
+    assert not ok[0] and not neutral[0] and not taut.any() and np.all(tension == 0)
+    np.testing.assert_allclose(pose[0], start, atol=1e-12)
