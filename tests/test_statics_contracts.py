@@ -1,0 +1,40 @@
+"""Contracts of the eq. 5 program (cablefk.physics.statics.lowest_equilibrium) that
+mutation testing found unpinned (docs/mutation.md)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from cablefk.physics import statics
+
+from .conftest import paper_robot
+
+LEVEL = np.array([0.02, -0.01, 0.12, 0.0, 0.0, 0.0])
+
+
+def test_angle_limit_of_exactly_pi_is_allowed_and_zero_refused():
+    robot = paper_robot()
+    lengths = robot.ik(LEVEL)
+    free = statics.lowest_equilibrium(robot, lengths, starts=3, seed=0)
+    at_pi = statics.lowest_equilibrium(robot, lengths, starts=3, seed=0, angle_limit=np.pi)
+    np.testing.assert_allclose(at_pi.pose, free.pose, atol=1e-6)
+    with pytest.raises(ValueError, match=r"angle_limit: expected a bound in \(0, pi\] rad"):
+        statics.lowest_equilibrium(robot, lengths, angle_limit=0.0)
+
+
+def test_a_loose_angle_bound_changes_nothing():
+    """A bound the free optimum does not reach must leave it where it is (both signs)."""
+    robot = paper_robot()
+    for pose in (LEVEL, LEVEL + [0, 0, 0, 0.1, -0.1, 0.05], LEVEL + [0, 0, 0, -0.1, 0.1, -0.05]):
+        lengths = robot.ik(pose)
+        free = statics.lowest_equilibrium(robot, lengths, starts=3, seed=0)
+        loose = statics.lowest_equilibrium(robot, lengths, starts=3, seed=0, angle_limit=1.0)
+        assert np.abs(free.pose[3:]).max() < 0.9
+        np.testing.assert_allclose(loose.pose, free.pose, atol=1e-6)
+
+
+def test_wrong_length_count_is_named_with_the_expected_shape():
+    """One sample at a time: a batch of lengths is refused with the shape it should have."""
+    with pytest.raises(ValueError, match=r"^lengths: expected shape \(4,\), got \(2, 4\)$"):
+        statics.lowest_equilibrium(paper_robot(), [[0.3] * 4] * 2)
