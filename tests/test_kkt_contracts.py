@@ -1,0 +1,257 @@
+"""The contracts of the KKT refinement (cablefk.physics.kkt) that decide what a rest pose is.
+
+Each test here was written against a bug planted by hand (docs/mutation.md): the second-order
+test that must reject an unstable equilibrium, the sign of the equilibrium residual, the
+active-set order, and the shift limits.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from cablefk.model.robot import Robot
+from cablefk.physics.kkt import refine, residual, swing_frequencies
+
+from .conftest import paper_robot
+
+ANCHOR_Z = 1.0
+LENGTH = 0.5
+ARM = 0.05  # attachment above the centre of mass, m
+
+
+def pendulum(arm: float = ARM) -> Robot:
+    """One cable whose attachment is ``arm`` m above the centre of mass."""
+    return Robot(anchors=[[0.0, 0.0, ANCHOR_Z]], attachments=[[0.0, 0.0, arm]], mass=0.5,
+                 inertia=[0.001, 0.001, 0.002])
+
+
+def upright_pose() -> np.ndarray:
+    """Rest pose of :func:`pendulum`: centre of mass L + arm below the anchor, level."""
+    return np.array([0.0, 0.0, ANCHOR_Z - LENGTH - ARM, 0.0, 0.0, 0.0])
+
+
+def inverted_pose() -> np.ndarray:
+    """The same cable length upside down: balanced (force and torque) but unstable."""
+    return np.array([0.0, 0.0, ANCHOR_Z - LENGTH + ARM, np.pi, 0.0, 0.0])
+
+
+def test_upright_pendulum_is_accepted_with_the_weight_as_tension():
+    robot = pendulum()
+    pose, tension, taut, ok, neutral = refine(robot, upright_pose(), [[LENGTH]], [[True]])
+    assert ok[0] and taut[0, 0]
+    np.testing.assert_allclose(pose[0, :3], upright_pose()[:3], atol=1e-9)
+    assert tension[0, 0] == pytest.approx(robot.weight, rel=1e-9)
+    # Spin about the cable leaves the height unchanged: a neutral minimum.
+    assert neutral[0]
+
+
+def test_inverted_pendulum_is_rejected_by_the_second_order_test():
+    """Balanced but a maximum of the height along both tilts: not a rest pose."""
+    robot = pendulum()
+    start = inverted_pose()
+    # It is an equilibrium (zero residual with tension m g) ...
+    assert residual(robot, start, [LENGTH], [robot.weight])[0] < 1e-9
+    # ... that the refinement must not accept.
+    _, tension, taut, ok, neutral = refine(robot, start, [[LENGTH]], [[True]])
+    assert not ok[0] and not neutral[0]
+    assert not taut[0].any() and np.all(tension[0] == 0.0)
+
+
+@pytest.mark.parametrize("tilt_deg", [0.0, 0.2])
+def test_inverted_pendulum_rejected_from_a_slightly_tilted_start(tilt_deg):
+    start = inverted_pose()
+    start[4] = np.radians(tilt_deg)
+    ok = refine(pendulum(), start, [[LENGTH]], [[True]], max_shift_deg=5.0)[3]
+    assert not ok[0]
+
+
+def test_saddle_of_the_papers_robot_is_rejected():
+    """Upside down the paper's EE has its attachments below the centre of mass: unstable."""
+    robot = paper_robot()
+    pose = np.array([0.0, 0.0, 0.1, 0.0, 0.0, 0.0])
+    flipped = pose.copy()
+    flipped[3] = np.pi
+    good = refine(robot, pose, robot.ik(pose)[None], np.ones((1, robot.n_cables), bool))
+    bad = refine(robot, flipped, robot.ik(flipped)[None], np.ones((1, robot.n_cables), bool))
+    assert good[3][0]
+    # Either the flipped lengths have no balanced pose near the start or it is not a minimum.
+    assert not bad[3][0]
+
+
+def test_residual_is_zero_at_a_known_equilibrium_and_one_without_tension():
+    robot = pendulum()
+    assert residual(robot, upright_pose(), [LENGTH], [robot.weight])[0] < 1e-12
+    # No tension: the whole weight is unbalanced, residual exactly 1 (|net force| / m g).
+    assert residual(robot, upright_pose(), [LENGTH], [0.0])[0] == pytest.approx(1.0)
+    # Twice the weight pulls up as much as the weight pulls down.
+    assert residual(robot, upright_pose(), [LENGTH], [2 * robot.weight])[0] == pytest.approx(1.0)
+
+
+def test_residual_measures_length_errors_in_millimetres():
+    robot = pendulum()
+    short = upright_pose()
+    short[2] += 2e-4  # taut cable 0.2 mm shorter than its length
+    assert residual(robot, short, [LENGTH], [robot.weight])[0] == pytest.approx(0.2, rel=1e-6)
+    # A slack cable may be shorter than its length, never longer.
+    assert residual(robot, short, [LENGTH], [0.0])[0] == pytest.approx(1.0)
+    long = upright_pose()
+    long[2] -= 3e-4
+    assert residual(robot, long, [LENGTH], [robot.weight])[0] == pytest.approx(0.3, rel=1e-6)
+
+
+def test_refined_poses_of_the_papers_robot_balance_exactly():
+    robot = paper_robot()
+    rng = np.random.default_rng(5)
+    poses = np.c_[rng.uniform(-0.05, 0.05, (6, 2)), rng.uniform(0.05, 0.15, 6),
+                  np.zeros((6, 3))]
+    lengths = robot.ik(poses)
+    out, tension, taut, ok, _ = refine(robot, poses, lengths, np.ones_like(lengths, bool),
+                                       max_shift=0.05, max_shift_deg=30.0)
+    assert ok.all()
+    assert np.all(tension >= 0) and np.all(tension[~taut] == 0)
+    assert residual(robot, out, lengths, tension).max() < 1e-8
+    # Slack cables are no longer than their lengths; taut ones exactly at them.
+    rho = robot.ik(out)
+    assert np.all(rho <= lengths + 1e-9)
+    np.testing.assert_allclose(rho[taut], lengths[taut], atol=1e-9)
+
+
+def test_shift_limits_bound_the_accepted_move():
+    """A start 3 mm off the rest pose is accepted with a 5 mm limit, refused with 1 mm."""
+    robot = pendulum(arm=0.0)  # point-like: the angles do not matter
+    start = np.array([0.003, 0.0, ANCHOR_Z - np.sqrt(LENGTH**2 - 0.003**2), 0.0, 0.0, 0.0])
+    near = refine(robot, start, [[LENGTH]], [[True]], max_shift=0.005)
+    far = refine(robot, start, [[LENGTH]], [[True]], max_shift=0.001)
+    assert near[3][0] and not far[3][0]
+    np.testing.assert_allclose(near[0][0, :3], [0, 0, ANCHOR_Z - LENGTH], atol=1e-9)
+
+
+def test_swing_frequency_of_the_upright_pendulum():
+    """Small swings of a point mass on a cable of length l: omega = sqrt(g / l)."""
+    robot = Robot(anchors=[[0.0, 0.0, ANCHOR_Z]], attachments=[[0.0, 0.0, 0.0]], mass=0.5,
+                  inertia=[1e-9, 1e-9, 1e-9])
+    pose = np.array([0.0, 0.0, ANCHOR_Z - LENGTH, 0.0, 0.0, 0.0])
+    omega = swing_frequencies(robot, pose, [robot.weight], [True])
+    assert omega[-1] == pytest.approx(np.sqrt(robot.gravity / LENGTH), rel=1e-6)
+
+
+# Starts of the paper's robot, every cable guessed taut, from which the all-taut Newton
+# solution has more than one negative tension: dropping the most negative one first (the
+# active-set rule) ends at the lowest equilibrium; dropping another first does not.
+# Found by search over random poses and lengths (docs/mutation.md).
+ACTIVE_SET_CASES = [
+    ([0.056201, -0.054382, 0.131728, -0.291614, 0.048649, -0.174459],
+     [0.372739, 0.320607, 0.226353, 0.254187], [False, True, True, True]),
+    ([0.073891, -0.064619, 0.13203, -0.006308, 0.259495, 0.018617],
+     [0.3588, 0.319508, 0.195568, 0.287851], [True, True, True, False]),
+    ([-0.044314, 0.063232, 0.134858, 0.297444, 0.193753, 0.273328],
+     [0.229519, 0.251889, 0.329435, 0.336316], [True, True, True, False]),
+]
+
+
+@pytest.mark.parametrize("start, lengths, taut", ACTIVE_SET_CASES)
+def test_active_set_drops_the_most_negative_tension_first(start, lengths, taut):
+    from cablefk.physics.statics import lowest_equilibrium
+
+    robot = paper_robot()
+    pose, tension, got_taut, ok, neutral = refine(
+        robot, start, [lengths], np.ones((1, 4), bool), max_shift=1.0, max_shift_deg=180.0)
+    assert ok[0] and not neutral[0]
+    assert got_taut[0].tolist() == taut
+    lowest = lowest_equilibrium(robot, lengths, seed=0)
+    assert lowest.taut.tolist() == taut
+    np.testing.assert_allclose(pose[0], lowest.pose, atol=1e-4)
+    assert residual(robot, pose, [lengths], tension)[0] < 1e-8
+
+
+def six_cable_robot() -> Robot:
+    """Six cables whose wrenches span all six directions at the level pose at the origin."""
+    ang = np.radians([0, 60, 120, 180, 240, 300])
+    anchors = np.c_[0.4 * np.cos(ang), 0.4 * np.sin(ang), np.full(6, 0.5)]
+    att_ang = ang + np.radians([20, -20, 20, -20, 20, -20])
+    attachments = np.c_[0.05 * np.cos(att_ang), 0.05 * np.sin(att_ang), np.zeros(6)]
+    return Robot(anchors=anchors, attachments=attachments, mass=1.0, inertia=[0.01] * 3)
+
+
+def test_a_fully_constrained_pose_is_a_strict_minimum():
+    """Rank 6: no tangent space left, nothing to test, the pose is accepted and not neutral."""
+    robot = six_cable_robot()
+    rest = np.zeros(6)
+    pose, tension, taut, ok, neutral = refine(robot, rest, robot.ik(rest)[None],
+                                              np.ones((1, 6), bool))
+    assert ok[0] and not neutral[0] and taut[0].all() and np.all(tension > 0)
+    np.testing.assert_allclose(pose[0], rest, atol=1e-12)
+
+
+def test_stable_and_unstable_samples_in_one_batch_are_judged_apart():
+    robot = pendulum()
+    out = refine(robot, np.vstack([upright_pose(), inverted_pose(), upright_pose()]),
+                 np.full((3, 1), LENGTH), np.ones((3, 1), bool))
+    assert out[3].tolist() == [True, False, True]
+    assert out[4].tolist() == [True, False, True]
+
+
+def test_six_independent_taut_cables_leave_no_swing():
+    robot = six_cable_robot()
+    omega = swing_frequencies(robot, np.zeros(6), np.ones(6), np.ones(6, bool))
+    assert omega.shape == (0,)
+    assert swing_frequencies(robot, np.zeros(6), np.ones(6), np.ones(6, bool)[::-1]).size == 0
+
+
+def test_residual_counts_the_length_error_of_a_lightly_loaded_taut_cable():
+    """Taut means any positive tension, however small (here 0.05 kg hangs from it)."""
+    robot = Robot(anchors=[[0.0, 0.0, ANCHOR_Z]], attachments=[[0.0, 0.0, 0.0]], mass=0.05,
+                  inertia=[1e-6] * 3)
+    short = np.array([0.0, 0.0, ANCHOR_Z - LENGTH + 2e-4, 0.0, 0.0, 0.0])
+    assert robot.weight < 1.0
+    assert residual(robot, short, [LENGTH], [robot.weight])[0] == pytest.approx(0.2, rel=1e-6)
+
+
+@pytest.mark.parametrize("arm", [[0.0, 1e-3, 0.0], [1e-3, 0.0, 0.0]])
+def test_residual_scales_torques_by_weight_times_a_millimetre(arm):
+    """A vertical cable 1 mm beside the centre of mass carrying the weight: torque m g 1 mm."""
+    robot = Robot(anchors=[[arm[0], arm[1], ANCHOR_Z]], attachments=[arm], mass=0.5,
+                  inertia=[0.001] * 3)
+    pose = np.array([0.0, 0.0, ANCHOR_Z - LENGTH, 0.0, 0.0, 0.0])
+    assert residual(robot, pose, [LENGTH], [robot.weight])[0] == pytest.approx(1.0, rel=1e-9)
+
+
+def strict_start(turn_deg: float = 0.0, move_mm: float = 0.0):
+    """All-taut rest pose of the paper's robot (strict minimum) and a start off it."""
+    robot = paper_robot()
+    rest = np.array([0.0, 0.0, 0.1, 0.0, 0.0, 0.0])
+    start = rest.copy()
+    start[4] += np.radians(turn_deg)
+    start[0] += move_mm * 1e-3
+    return robot, rest, start, robot.ik(rest)[None]
+
+
+@pytest.mark.parametrize("turn_deg, move_mm, accepted", [
+    (0.6, 0.0, True), (1.5, 0.0, False), (0.0, 0.6, True), (0.0, 1.5, False)])
+def test_default_shift_limits_are_one_millimetre_and_one_degree(turn_deg, move_mm, accepted):
+    robot, rest, start, lengths = strict_start(turn_deg, move_mm)
+    pose, _, taut, ok, neutral = refine(robot, start, lengths, np.ones_like(lengths, bool))
+    assert ok[0] == accepted
+    if accepted:
+        assert not neutral[0] and taut[0].all()
+        np.testing.assert_allclose(pose[0], rest, atol=1e-9)
+
+
+def test_taut_flags_as_integers_and_a_bad_row_leave_the_others_alone():
+    robot, rest, start, lengths = strict_start(0.3)
+    starts = np.vstack([start, np.full(6, np.nan), start, [np.nan, *start[1:]]])
+    L = np.repeat(lengths, 4, axis=0)
+    as_bool = refine(robot, starts, L, np.ones((4, 4), bool))
+    as_int = refine(robot, starts, L, np.ones((4, 4), int))
+    assert as_bool[3].tolist() == [True, False, True, False]
+    for a, b in zip(as_bool, as_int, strict=True):
+        np.testing.assert_array_equal(a, b)
+
+
+def test_a_start_without_taut_cables_is_not_refined_and_not_ok():
+    """Nothing to solve for: the input pose comes back, not accepted, with no tension."""
+    robot, rest, start, lengths = strict_start(0.3)
+    pose, tension, taut, ok, neutral = refine(robot, start, lengths, np.zeros((1, 4), bool))
+    assert not ok[0] and not neutral[0] and not taut.any() and np.all(tension == 0)
+    np.testing.assert_allclose(pose[0], start, atol=1e-12)
