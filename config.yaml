@@ -123,7 +123,7 @@ learning_curves:        # ours: FK test error and training cost against training
 offmanifold:            # FK model on lengths off the zero-angle IK manifold (what a controller commands)
   test_samples: 2000    # perturbed test samples settled with MuJoCo, count
   length_noise_m: 0.002 # std of the Gaussian perturbation of each cable length, m
-  train_augment: true   # true: add perturbed, tilted, settled training samples to the improved model's training set, and that model is the controller's (true/false)
+  train_augment: true   # true: an 'augmented' model (the improved recipe plus perturbed, tilted, settled samples; stopped on the on-manifold held-out part) is the controller's (true/false)
   train_samples: 3000   # perturbed training samples settled when train_augment is true, count
   train_noise_max_m: 0.01  # training samples: noise std per cable drawn per sample uniform in [0, this], m
   train_tilt_deg: 15.0  # training samples: commanded angles uniform in +-this before IK, deg

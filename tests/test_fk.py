@@ -172,13 +172,16 @@ def test_train_models_makes_the_three_models():
     assert out["n_fit"] + out["n_val"] == len(L)
     again = train_models(L, pose, robot, settings_, np.random.default_rng(0))
     assert again["improved"].to_dict() == out["improved"].to_dict()  # deterministic
-    # Extra (off-manifold) samples change only the improved model.
+    # Extra (off-manifold) samples make the augmented model and change no other.
     _, L2, pose2 = synthetic_dataset(300, seed=9)
     aug = train_models(L, pose, robot, settings_, np.random.default_rng(0), extra=(L2, pose2))
     assert aug["n_extra"] == 300
     assert aug["paper"].to_dict() == out["paper"].to_dict()
     assert aug["validation"].to_dict() == out["validation"].to_dict()
-    assert aug["improved"].to_dict() != out["improved"].to_dict()
+    assert aug["improved"].to_dict() == out["improved"].to_dict()
+    assert "augmented" not in out
+    assert aug["augmented"].to_dict() != aug["improved"].to_dict()
+    assert aug["selection"]["augmented"]["x"]["grown"] >= 1
 
 
 def test_dataset_arrays_keeps_converged_samples_within_the_angle_limit():

@@ -192,7 +192,7 @@ entries:
   - id: off_manifold
     paper: "(extension)"
     question: "The training lengths lie on the 3-D set that zero-angle IK produces; a controller commands lengths off it."
-    decision: "A seeded test set of lengths perturbed by Gaussian noise and settled in MuJoCo; training the improved model (the controller's when augmented) on settled perturbed and tilted commands is on (offmanifold.train_augment); the paper-faithful and validation models never get them."
+    decision: "A seeded test set of lengths perturbed by Gaussian noise and settled in MuJoCo; training the controller's model (an 'augmented' copy of the improved recipe; results/fk_models/improved.json keeps the dataset only) on settled perturbed and tilted commands as well is on (offmanifold.train_augment); the paper-faithful and validation models never get them."
     reason: "The exact FK (FKModel.solve) starts from the controller model's estimate, which must land in the right basin of eq. 5 off the manifold; the paper recipe stays the paper's."
     keys: [offmanifold.length_noise_m, offmanifold.train_augment, offmanifold.train_samples]
     measured: "reports/offmanifold.md"
@@ -213,7 +213,7 @@ entries:
   - id: exact_fk_domains
     paper: "Sec. 3 (the NN replaces optimisation), issue 11"
     question: "The paper's FK is learned on zero-angle IK lengths only; which lengths must the FK answer, and how exactly?"
-    decision: "FKModel.solve refines the learned estimate to the lowest equilibrium of eq. 5 (damped Newton on the KKT conditions from the estimate, the settler's level start and four tilted starts; statuses exact / neutral / infeasible / failed). The controller's model is trained with settled samples of perturbed (noise std uniform up to offmanifold.train_noise_max_m per cable) and tilted (angles up to offmanifold.train_tilt_deg) commands added; the paper-recipe models keep the paper's data. Test domains: on the manifold, 2 / 5 / 10 mm Gaussian noise per cable, commands tilted up to 15 deg, lengths scaled by 0.1-0.3 (infeasible)."
+    decision: "FKModel.solve refines the learned estimate to the lowest equilibrium of eq. 5 (damped Newton on the KKT conditions from the estimate, the settler's level start and four tilted starts; statuses exact / neutral / infeasible / failed). The controller's model (the improved recipe, grown and stopped on the same on-manifold held-out part, so the harder off-manifold samples do not end its growth early) is trained with settled samples of perturbed (noise std uniform up to offmanifold.train_noise_max_m per cable) and tilted (angles up to offmanifold.train_tilt_deg) commands added; the paper-recipe models keep the paper's data. Test domains: on the manifold, 2 / 5 / 10 mm Gaussian noise per cable, commands tilted up to 15 deg, lengths scaled by 0.1-0.3 (infeasible)."
     reason: "Encoders, anchor errors and a controller's commands give lengths off the 3-D manifold the paper trained on; a warm-started local solve is exact there and still fast, and a guard of several starts keeps it in the lowest basin (two minima 60 deg apart exist for robots with attachments off the centre-of-mass plane)."
     keys: [offmanifold.train_augment, offmanifold.train_noise_max_m, offmanifold.train_tilt_deg, exact_fk.cases_per_domain]
     measured: "reports/fk_exact.md, figures/ext_fk_exact.png, reports/tracking.md (closed_loop_exact_fk)"

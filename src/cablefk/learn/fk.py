@@ -436,19 +436,23 @@ def train_models(L: ArrayLike, poses: ArrayLike, robot: Robot, settings: Mapping
       ``query_neuron_budget``.
     - ``improved``: the same on the ``improved_features`` inputs, with each output's
       ``k_sigma`` also chosen on the held-out part from ``improved_k_sigma``.
+    - ``augmented`` (only with ``extra``): the improved recipe fitted on the training part
+      plus the fitting share of ``extra``; growth is stopped and trimmed on the same
+      on-manifold held-out part as the others, so the off-manifold samples widen what it
+      knows without letting their larger error end the growth early.
 
     Args:
         L, poses: ``(m, n)`` lengths (m) and ``(m, 6)`` poses (m, rad) of the training split.
         robot: the robot (for the feature transform).
         settings: the ``lolimot`` config section.
         rng: seeded generator of the validation split.
-        extra: optional ``(lengths, poses)`` added to the improved model's data only (split
-            the same way), e.g. samples off the zero-angle IK manifold; the paper-faithful
-            models keep the paper's data.
+        extra: optional ``(lengths, poses)``, e.g. samples off the zero-angle IK manifold,
+            for the ``augmented`` model only; the other models keep the paper's data.
 
     Returns:
         dict with the models (``paper``, ``validation``, ``validation_full``, ``improved``,
-        ``improved_full``), ``selection`` (per selected model and output, the record of
+        ``improved_full``; with ``extra`` also ``augmented``, ``augmented_full``),
+        ``selection`` (per selected model and output, the record of
         :func:`select_by_rule`), ``controller`` (the name of the selected model with the
         lower position RMSE on the held-out part of ``L``: the controller feeds back
         positions), ``seconds`` (fit wall times, s) and ``n_fit`` / ``n_val`` / ``n_extra``.
@@ -479,23 +483,27 @@ def train_models(L: ArrayLike, poses: ArrayLike, robot: Robot, settings: Mapping
     out["validation"], out["selection"]["validation"] = select_by_rule(full, rule, budget,
                                                                        "validation")
     out["n_extra"] = 0
-    fit_i, val_i = fit_rows, val_rows
+
+    def grow_improved(name: str, fit_part, val_part) -> None:
+        # Per output, the k_sigma whose grown curve reaches the lowest held-out RMSE.
+        grid = [float(k) for k in settings.get("improved_k_sigma", [settings["k_sigma"]])]
+        fits = []
+        for k in grid:
+            t0 = time.perf_counter()
+            fits.append(FKModel(int(settings["improved_max_neurons"]),
+                                settings["improved_features"], robot, label=f"{name}_full",
+                                **{**common, "k_sigma": k}).fit(*fit_part, *val_part, rule=rule))
+            out["seconds"][f"{name}_k{k:g}"] = time.perf_counter() - t0
+        best = [min(fits, key=lambda f, j=j: np.nanmin(f.models[j].history_["val_rmse"]))
+                for j in range(6)]
+        out[f"{name}_full"] = FKModel.combine(best, label=f"{name}_full")
+        out[name], out["selection"][name] = select_by_rule(out[f"{name}_full"], rule, budget,
+                                                           name)
+
+    grow_improved("improved", fit_rows, val_rows)
     if extra is not None:
-        fit_i, val_i, out["n_extra"] = _split_extra(extra, fit_rows, val_rows, fraction, rng)
-    # Improved: per output, the k_sigma whose grown curve reaches the lowest held-out RMSE.
-    grid = [float(k) for k in settings.get("improved_k_sigma", [settings["k_sigma"]])]
-    fits = []
-    for k in grid:
-        t0 = time.perf_counter()
-        fits.append(FKModel(int(settings["improved_max_neurons"]), settings["improved_features"],
-                            robot, label="improved_full", **{**common, "k_sigma": k}
-                            ).fit(*fit_i, *val_i, rule=rule))
-        out["seconds"][f"improved_k{k:g}"] = time.perf_counter() - t0
-    best = [min(fits, key=lambda f, j=j: np.nanmin(f.models[j].history_["val_rmse"]))
-            for j in range(6)]
-    out["improved_full"] = FKModel.combine(best, label="improved_full")
-    out["improved"], out["selection"]["improved"] = select_by_rule(
-        out["improved_full"], rule, budget, "improved")
+        fit_aug, _, out["n_extra"] = _split_extra(extra, fit_rows, val_rows, fraction, rng)
+        grow_improved("augmented", fit_aug, val_rows)
     # Both compared on the same held-out samples of L (Euclidean position RMSE, m).
     Lv, Pv = val_rows
     pos_rmse = {name: float(np.sqrt(np.mean(np.sum(
