@@ -178,7 +178,7 @@ entries:
   - id: query_neuron_budget
     paper: "(extension; the FK query goal <= 5 us)"
     question: "The rule's counts can exceed what one control-loop FK query may cost."
-    decision: "The selected models keep the rule's counts trimmed to query_neuron_budget neurons over the six outputs: while over budget, drop one neuron from the output whose held-out RMSE rises least relative to its value at the rule's count. The budget is a count, set from the query time measured on this machine (with the improved inputs 2.6 us at 600 neurons and 3.6 us at 900 on the shared 2-core machine, up to 4.8 us at 900 under heavy load; 800 neurons is about where every angle MAE falls below 0.35 deg), so the models do not depend on timing noise."
+    decision: "The selected models keep the rule's counts trimmed to query_neuron_budget neurons over the six outputs: while over budget, drop one neuron from the output whose held-out RMSE rises least relative to its value at the rule's count. The budget is a count, set from the query time measured on this machine (with the improved inputs 2.6 us at 600 neurons and 3.6 us at 900 on the shared 2-core machine, 4.8 us at 900 under heavy load and 5.1 us at 900 in a full rebuild on an idle machine, over the 5 us goal; 800 neurons keeps a margin and is about where every angle MAE falls below 0.35 deg), so the models do not depend on timing noise."
     reason: "Query time grows linearly with the total neuron count; a count keeps the training deterministic, and reports/performance.md checks the measured time against the goal in every run."
     keys: [lolimot.query_neuron_budget]
     measured: "reports/performance.md (fk_single_us); reports/performance_lolimot.md; reports/baselines.md (improved, rule counts)"

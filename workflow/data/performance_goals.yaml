@@ -45,7 +45,7 @@ fk_single_us:
   area: LoLiMoT FK
   measure: "one FK query, all 6 outputs, in-process (controller model: the stopping rule's counts within lolimot.query_neuron_budget)"
   source: reports/performance_lolimot.csv
-  where: {model: [controller (improved), controller (validation)]}
+  where: {model: [controller (augmented), controller (improved), controller (validation)]}
   column: single_query_us
   unit: us
   goal: {op: "<=", value: 5}
@@ -53,7 +53,7 @@ fk_speedup_vs_eq5:
   area: LoLiMoT FK
   measure: "eq. 5 multi-start time / FK query time (controller model)"
   source: reports/performance_lolimot.csv
-  where: {model: [controller (improved), controller (validation)]}
+  where: {model: [controller (augmented), controller (improved), controller (validation)]}
   column: speedup_ratio
   unit: x
   goal: {op: ">=", value: 10000}
@@ -61,7 +61,7 @@ fk_batch_per_s:
   area: LoLiMoT FK
   measure: "batched FK queries per second (controller model)"
   source: reports/performance_lolimot.csv
-  where: {model: [controller (improved), controller (validation)]}
+  where: {model: [controller (augmented), controller (improved), controller (validation)]}
   column: batch_per_s
   unit: samples/s
   goal: {op: ">=", value: 1000000}

@@ -7,10 +7,8 @@ from cablefk.data.dataset import dataset_arrays, row_mask
 from cablefk.files import rule_log, write_table
 from cablefk.learn.fk import OUTPUTS, FKModel, error_stats
 
-sm = snakemake  # noqa: F821
 
-
-def main() -> None:
+def main(sm) -> None:
     limit = sm.params.angle_limit_deg  # deg
     df = pd.read_parquet(sm.input.samples)
     L, P = dataset_arrays(df, None, limit)
@@ -39,5 +37,5 @@ def main() -> None:
                 notes=notes, md_path=sm.output.md)
 
 
-with rule_log(sm):
-    main()
+with rule_log(snakemake):  # noqa: F821
+    main(snakemake)  # noqa: F821
