@@ -12,7 +12,7 @@ lolimot:                # tiny LoLiMoT models for the smoke run
   paper_neurons: {x: 3, y: 3, z: 3, alpha: 3, beta: 3, gamma: 2}  # count
   improved_features: trilateration+lengths  # lengths | trilateration | trilateration+lengths
   improved_max_neurons: 6  # count
-  improved_k_sigma: [0.25, 0.4]  # dimensionless
+  improved_k_sigma: [0.4]  # dimensionless (one value, as in config.yaml)
 baselines:              # tiny baselines for the smoke run
   mlp_hidden: [[8]]     # neurons per layer
   mlp_alpha: [1.0e-4]   # dimensionless

@@ -152,3 +152,13 @@ def test_the_kept_halving_lowers_the_global_error_most(seed):
         # ... and that SSE is the one recorded after the split.
         assert model.history_["train_rmse"][k] == pytest.approx(np.sqrt(sse[dim] / len(y)),
                                                                rel=1e-6)
+
+
+def test_tied_leaf_losses_go_to_the_lower_index_whatever_the_noise():
+    """Mirror-image leaves of symmetric data tie; noise far below the margin cannot reorder them."""
+    from cablefk.learn.lolimot import TIE_RTOL, _order_with_ties
+
+    assert _order_with_ties({0: 1.0, 3: 5.0, 7: 5.0 * (1 + 1e-12), 2: 0.5}) == [3, 7, 0, 2]
+    assert _order_with_ties({0: 1.0, 3: 5.0 * (1 + 1e-12), 7: 5.0, 2: 0.5}) == [3, 7, 0, 2]
+    # A real difference (above the margin) still decides.
+    assert _order_with_ties({3: 5.0, 7: 5.0 * (1 + 100 * TIE_RTOL)}) == [7, 3]

@@ -99,3 +99,22 @@ files:
     key: [id]
   reports/table01_geometry.csv:
     key: [parameter]
+  reports/validation_equilibrium.csv:
+    key: [samples]
+    # Measured across CPUs (this pipeline's outputs rebuilt on an AMD EPYC and on an Intel
+    # Xeon machine, same lock): the SOCP-vs-simulator distances are set by the interior-point
+    # accuracy (Clarabel's horizontal accuracy ~ sqrt(gap), about 1e-6 m) and moved by 2.4 um
+    # at the maximum; the taut-set agreement counts cables within statics.taut_tol_m (1 um) of
+    # their length, a threshold inside that noise, and moved by 0.05 percentage points (the
+    # disputed cables carry at most 8e-5 N). Tolerances well above that noise, still far
+    # below the goals (0.05 mm, 1 % of the weight).
+    columns:
+      position_max_mm: {rtol: 0.0, atol: 5.0e-3}     # 5 um (goal 50 um)
+      position_p99_mm: {rtol: 0.0, atol: 5.0e-3}
+      position_median_mm: {rtol: 0.0, atol: 5.0e-3}
+      tension_max_n: {rtol: 0.0, atol: 1.0e-3}       # 1 mN (goal 1 % of 5.9 N)
+      tension_p99_n: {rtol: 0.0, atol: 1.0e-3}
+      tension_median_n: {rtol: 0.0, atol: 1.0e-3}
+      'tension_max_pct_of_weight': {rtol: 0.0, atol: 1.0e-2}  # 0.01 % of the weight (goal 1 %)
+      'taut_set_agrees_pct': {rtol: 0.0, atol: 0.5}           # 0.5 percentage points
+      'disputed_cable_tension_max_n': {rtol: 0.0, atol: 1.0e-3}

@@ -423,6 +423,22 @@ def _split_extra(extra, fit_rows, val_rows, fraction, rng):
             (np.vstack([val_rows[0], La[va]]), np.vstack([val_rows[1], Pa[va]])), len(La))
 
 
+#: Relative margin by which a later ``improved_k_sigma`` value must beat an earlier one's
+#: held-out RMSE to be chosen; a near-tie keeps the earlier value, so noise far below any
+#: physical tolerance (a 1e-12 m change of an anchor) cannot flip the choice.
+K_SIGMA_TIE_RTOL = 1e-6
+
+
+def _first_clearly_best(fits: Sequence[FKModel], j: int) -> FKModel:
+    """The fit whose output ``j`` reaches the lowest held-out RMSE, near-ties to the first."""
+    best, best_val = fits[0], float(np.nanmin(fits[0].models[j].history_["val_rmse"]))
+    for fit in fits[1:]:
+        val = float(np.nanmin(fit.models[j].history_["val_rmse"]))
+        if val < best_val * (1.0 - K_SIGMA_TIE_RTOL):
+            best, best_val = fit, val
+    return best
+
+
 def train_models(L: ArrayLike, poses: ArrayLike, robot: Robot, settings: Mapping[str, Any],
                  rng: np.random.Generator,
                  extra: tuple[ArrayLike, ArrayLike] | None = None) -> dict[str, Any]:
@@ -494,8 +510,7 @@ def train_models(L: ArrayLike, poses: ArrayLike, robot: Robot, settings: Mapping
                                 settings["improved_features"], robot, label=f"{name}_full",
                                 **{**common, "k_sigma": k}).fit(*fit_part, *val_part, rule=rule))
             out["seconds"][f"{name}_k{k:g}"] = time.perf_counter() - t0
-        best = [min(fits, key=lambda f, j=j: np.nanmin(f.models[j].history_["val_rmse"]))
-                for j in range(6)]
+        best = [_first_clearly_best(fits, j) for j in range(6)]
         out[f"{name}_full"] = FKModel.combine(best, label=f"{name}_full")
         out[name], out["selection"][name] = select_by_rule(out[f"{name}_full"], rule, budget,
                                                            name)

@@ -307,6 +307,24 @@ class LoLiMoTRegressor(RegressorMixin, BaseEstimator):
         return cls.from_dict(json.loads(Path(path).read_text()))
 
 
+#: Relative margin within which two leaf losses or two split errors count as tied; a tie goes
+#: to the lower leaf index or input, so rounding noise (1e-12 of an input) cannot flip it.
+TIE_RTOL = 1e-9
+
+
+def _order_with_ties(loss: dict[int, float], rtol: float = TIE_RTOL) -> list[int]:
+    """Leaves by decreasing loss; losses within ``rtol`` of a group's largest tie, by index."""
+    ranked = sorted(loss, key=lambda i: (-loss[i], i))
+    order: list[int] = []
+    group: list[int] = []
+    for i in ranked:
+        if group and loss[i] < loss[group[0]] - rtol * abs(loss[group[0]]):
+            order += sorted(group)
+            group = []
+        group.append(i)
+    return order + sorted(group)
+
+
 class _Grower:
     """The LoLiMoT growth loop on inputs normalised to the unit box (see module doc)."""
 
@@ -392,7 +410,7 @@ class _Grower:
             w = (y - num / den) ** 2 / den  # loss I_i = mu_i . w (validity-weighted SSE)
             loss = {i: float(mu[i] @ w) for i in mu if i not in blocked}
             best = None
-            for leaf in sorted(loss, key=lambda i: (-loss[i], i)):
+            for leaf in _order_with_ties(loss):
                 best = self._best_split(leaf, q[leaf], mu[leaf], yh[leaf], den, num)
                 if best is not None:
                     break
@@ -440,7 +458,9 @@ class _Grower:
         best, best_sse = None, np.inf
         for dim in np.flatnonzero(self.splittable):
             mid = 0.5 * (lo[dim] + hi[dim])
-            lower = U[members, dim] < mid
+            # Samples on the midpoint (grid data hit it exactly) go to the upper half even when
+            # noise far below the margin moves them: their side sets the admissible splits.
+            lower = U[members, dim] < mid - TIE_RTOL * (hi[dim] - lo[dim])
             if min(lower.sum(), (~lower).sum()) < self.min_leaf:
                 continue
             q_rest = qn - ((Un[:, dim] - c_p[dim]) * inv_p[dim]) ** 2
@@ -457,7 +477,9 @@ class _Grower:
                 num1 += muc * self._llm(rows[0], coef, lo_c, hi_c)
                 coefs.append(coef)
             sse = float(np.sum((rows[1] - num1 / den1) ** 2))  # the rest is common to all dims
-            if sse < best_sse:
+            # A later input must be clearly better: near-ties (symmetric data) keep the first
+            # input, so noise far below any physical tolerance cannot change the tree.
+            if sse < best_sse * (1.0 - TIE_RTOL):
                 best, best_sse = (int(dim), coefs, lower), sse
         if best is None:
             return None
