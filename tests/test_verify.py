@@ -96,9 +96,11 @@ def test_timing_columns_and_rows_are_not_compared(spec):
     assert diffs(ours, base(), spec) == []
     committed = table(id=["claim_optimisation_slow", "dataset_total"], ours=[11.76, 5.0])
     rebuilt = table(id=["claim_optimisation_slow", "dataset_total"], ours=[3.63, 5.0])
-    assert len(diffs(rebuilt, committed, spec, "reports/comparison.csv")) == 1
-    with_rows = dataclasses.replace(spec, timing_rows=re.compile("^claim_optimisation_slow"))
-    assert diffs(rebuilt, committed, with_rows, "reports/comparison.csv") == []
+    # The committed spec lists the timing claim's row: it is not compared ...
+    assert diffs(rebuilt, committed, spec, "reports/comparison.csv") == []
+    # ... and without that entry the same row is a difference.
+    without = dataclasses.replace(spec, timing_rows=re.compile("(?!)"))
+    assert len(diffs(rebuilt, committed, without, "reports/comparison.csv")) == 1
 
 
 def test_text_cells_are_exact(spec):

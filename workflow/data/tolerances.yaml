@@ -57,10 +57,12 @@ timing:
   # Timing columns that still sit in a non-timing table (the baselines' train_s / query_us
   # until they move to a performance table), recognised by their unit suffix.
   columns: '(_s|_ms|_us|_per_s|seconds|speedup|ratio|wall\w*)$'
-  # Rows (a regex on the table's key) whose number is a timing: none today, since the
-  # comparison's timing claim (claim_optimisation_slow) carries only its verdict and its
-  # number lives in reports/performance.csv (eq5_query_control_periods).
-  # rows: '^claim_optimisation_slow'
+  # Rows (a regex on the table's key) that come from a timing: the comparison's timing claim
+  # (claim_optimisation_slow) carries only its verdict, its number lives in
+  # reports/performance.csv (eq5_query_control_periods); the verdict itself is read off a
+  # time, so it can flip between runs where the time is near its threshold (the smoke
+  # config's 4-start eq. 5 is about one control period) and is not compared.
+  rows: '^claim_optimisation_slow'
 
 # Never compared: not a pipeline output, or an output that is only a view of another
 # (each table's Markdown twin shows its CSV at 4 digits; the CSV is compared).
