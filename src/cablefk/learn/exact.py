@@ -35,25 +35,21 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import os
 import weakref
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from cablefk import extensions
 from cablefk.model.robot import Robot, angles_from_rotation, check_lengths, rotation
 from cablefk.physics import kkt
 from cablefk.physics.balls import lowest_point_in_balls, outer_radii
 
 FloatArray = NDArray[np.float64]
 
-try:
-    from cablefk.physics import _exactfk
-except ImportError:  # built without a C compiler: the numpy path serves
-    _exactfk = None
-if os.environ.get("CABLEFK_NO_EXTENSION", "0") not in ("", "0"):
-    _exactfk = None
+# None without a C compiler at install time, or with CABLEFK_NO_EXTENSION=1.
+_exactfk = extensions.load("cablefk.physics._exactfk")
 #: Which path :func:`solve_exact` takes by default: ``"c"`` (compiled) or ``"numpy"``.
 BACKEND = "numpy" if _exactfk is None else "c"
 

@@ -22,14 +22,12 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from cablefk import extensions
+
 FloatArray = NDArray[np.float64]
 
-try:
-    from cablefk.learn import _fastfk
-except ImportError:  # built without a C compiler: the numpy path serves
-    _fastfk = None
-if os.environ.get("CABLEFK_NO_EXTENSION", "0") not in ("", "0"):
-    _fastfk = None
+# None without a C compiler at install time, or with CABLEFK_NO_EXTENSION=1.
+_fastfk = extensions.load("cablefk.learn._fastfk")
 
 #: Which FK query path this process uses: ``"c"`` (compiled) or ``"numpy"``.
 BACKEND = "numpy" if _fastfk is None else "c"
