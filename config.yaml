@@ -153,6 +153,7 @@ workspace:              # Figs. 4-5: shells of eq. 6 for one dataset sample
   slice_points: 400             # grid points per axis of the vertical slice, count
 
 benchmarks:             # sizes of every timing benchmark (the performance_* rules); no accuracy table reads them
+  threads: 2                    # threads of every timing rule: at --cores 2 no other job runs beside one (the goals are for 2 cores), count
   settle_samples: 200           # consecutive sweep samples from the middle of the middle layer (performance_settle), count
   fk_methods_samples: 200       # kept dataset samples timed by every method (performance_fk_methods), count
   batch_repeats: 20             # repeats of the batched calls, their time is tiny (performance_fk_methods), count

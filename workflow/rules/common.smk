@@ -41,14 +41,12 @@ def log_path(name):
 
 
 def timing_threads():
-    """Threads of a timing rule: every core of the run (at most this machine's), so that no
-    other job runs beside it and its numbers are uncontended at any --cores. Without a core
-    count (a dry run, a cluster executor) one thread."""
-    try:
-        cores = workflow.cores
-    except Exception:  # WorkflowError: no --cores given
-        return 1
-    return max(1, min(int(cores), os.cpu_count() or 1))
+    """Threads of a timing rule: ``benchmarks.threads`` (a config value, so the scheduler that
+    submits a job and the job itself agree on it, as a cluster needs). At --cores equal to
+    it (``make reproduce`` on this project's 2-core machine) no other job runs beside a
+    timing rule, so its numbers are uncontended; with more cores give --cores that value
+    (or --jobs 1) when timing."""
+    return int(config["benchmarks"]["threads"])
 
 
 def bench(name):

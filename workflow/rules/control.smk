@@ -262,7 +262,7 @@ rule performance_control:
         ticks=config["benchmarks"]["control_ticks"],
     log:
         log_path("performance_control"),
-    # Every core of the run (timing_threads): no other job runs beside it.
+    # benchmarks.threads (timing_threads): uncontended at --cores equal to it.
     threads: timing_threads()
     resources:
         runtime=10,

@@ -123,7 +123,7 @@ rule fig06_settling:
         "../scripts/fig06_settling.py"
 
 
-# Timing rule: every core of the run (timing_threads), so no other job disturbs the ratios;
+# Timing rule: benchmarks.threads (timing_threads), uncontended at --cores equal to it;
 # the timing itself uses one core.
 rule performance_settle:
     output:

@@ -18,8 +18,8 @@ rule fk_exact:
         exact_fk=config["exact_fk"],
         statics=config["statics"],
         seed=config["seed"],
-    # Every core of the run (timing_threads): the eq. 5 references run on them in parallel,
-    # then the timings run alone.
+    # benchmarks.threads (timing_threads; uncontended at --cores equal to it): the eq. 5
+    # references run on them in parallel, then the timings.
     threads: timing_threads()
     resources:
         runtime=15,

@@ -251,8 +251,8 @@ rule performance_lolimot:
         robot=config["robot"],
         statics=config["statics"],
         timing_repeats=config["benchmarks"]["timing_repeats"],
-    # Every core of the run (timing_threads): no other job runs beside it. The batch is timed
-    # on one thread and on min(2, threads), the goal's two threads.
+    # benchmarks.threads (timing_threads; uncontended at --cores equal to it). The batch is
+    # timed on one thread and on min(2, threads), the goal's two threads.
     threads: timing_threads()
     resources:
         mem_mb=1500,

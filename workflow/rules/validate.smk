@@ -102,8 +102,8 @@ rule performance_fk_methods:
         control_rate=config["control"]["rate"],
         seed=config["seed"],
         angle_limit_deg=config["angle_limit_deg"],
-    # Every core of the run (timing_threads): no other job runs beside it; the timing itself
-    # uses one thread.
+    # benchmarks.threads (timing_threads; uncontended at --cores equal to it); the timing
+    # itself uses one thread.
     threads: timing_threads()
     resources:
         mem_mb=2000,
