@@ -13,7 +13,7 @@ venv: $(STAMP)
 # resolving dependencies again, so nothing outside the lock can sneak in. The install
 # compiles the FK query kernel (src/cablefk/learn/_fastfk.c, see setup.py), so a change to it
 # reinstalls too.
-$(STAMP): pyproject.toml setup.py requirements.lock src/cablefk/learn/_fastfk.c
+$(STAMP): pyproject.toml setup.py requirements.lock src/cablefk/learn/_fastfk.c src/cablefk/physics/_exactfk.c
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --progress-bar off --upgrade "pip==26.3"
 	$(BIN)/python -m pip install --quiet --progress-bar off -r requirements.lock

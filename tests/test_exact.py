@@ -169,6 +169,7 @@ def test_failed_refinement_returns_the_flagged_estimate(monkeypatch):
     model, robot = _model("paper"), paper_robot()
     monkeypatch.setattr(exact, "ITERS", 0)
     monkeypatch.setattr(exact, "GUARD_ITERS", 0)
+    monkeypatch.setattr(exact, "RETRY_ITERS", 0)
     L = robot.ik([0.01, 0.02, 0.1, 0.1, 0.0, 0.0])
     sol = model.solve(L)
     assert sol.status == "failed" and not sol.solved

@@ -11,11 +11,14 @@ Statuses (:data:`STATUSES`):
 - ``"exact"``: a strict local minimum of eq. 5 (KKT residual below
   :data:`cablefk.physics.kkt.NEWTON_TOL`, reduced Hessian positive definite), the lowest of the
   minima reached from the starts. Guaranteed: it is an equilibrium and a strict local minimum
-  of the height; *lowest* is guaranteed only over the basins of the starts (the learned
-  estimate, the zero-angle lowest point of the balls the settler starts from, and the
-  estimate's position at the four tilts of :data:`TILTED_STARTS`), which is what guards
-  against the wrong basin. No cheap
-  certificate of global optimality exists for eq. 5 (it is not convex over orientations).
+  of the height. *Lowest* is guaranteed only over the basins of the starts, which is what
+  guards against the wrong basin: the learned estimate and the zero-angle lowest point of the
+  balls the settler starts from always; the estimate's position at the four tilts of
+  :data:`TILTED_STARTS` unless the first two *corroborate* each other (both reach the same
+  accepted minimum, :data:`AGREE`, within :data:`TRUST_RADIUS` of the estimate; the guards
+  would then almost always confirm it, and skipping them is what makes a query fast). No
+  cheap certificate of global optimality exists for eq. 5 (it is not convex over
+  orientations).
 - ``"neutral"``: the same, but the reduced Hessian is singular: the end-effector can turn
   without raising its centre of mass (e.g. two taut diagonal cables whose attachment line
   passes through the centre of mass). The position is exact, the angles are not set by the
@@ -33,16 +36,16 @@ Units SI: lengths m, poses ``[x, y, z, alpha, beta, gamma]`` in m and rad, tensi
 
 from __future__ import annotations
 
-import dataclasses
 import math
 import weakref
 from concurrent.futures import ThreadPoolExecutor
+from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from cablefk import extensions
-from cablefk.model.robot import Robot, angles_from_rotation, check_lengths, rotation
+from cablefk.model.robot import Robot, angles_from_rotation, check_lengths, rotation, rotation_angle
 from cablefk.physics import kkt
 from cablefk.physics.balls import lowest_point_in_balls, outer_radii
 
@@ -59,12 +62,18 @@ STATUSES = ("exact", "neutral", "infeasible", "failed")
 #: answer does not jump between statically identical poses.
 HEIGHT_TIE = 1e-9
 #: Damped Newton of the refinement: the largest move (m) and turn (rad) per iteration, the
-#: iterations per active set and the active-set rounds. Starts lie millimetres and degrees
-#: from the answer, where a full Newton step on the KKT system can overshoot into another
-#: basin; the cap is a few times the estimate's error and costs nothing near the solution.
-STEP_LIMIT = (0.005, 0.1)
+#: iterations per active set and the active-set rounds. A full Newton step on the KKT system
+#: far from the answer can leave the workspace; capped at 5 cm and 1 rad it cannot, and still
+#: reaches the lowest minimum from estimates tens of millimetres and degrees off in a few
+#: steps (paper robot, 10 mm off the manifold: 94 of 94 estimates converge, 78 with a cap of
+#: 5 mm and 0.1 rad, which also needed 9 steps from the settler's zero-angle start).
+STEP_LIMIT = (0.05, 1.0)
 ITERS = 40
 ROUNDS = 8
+#: Newton iterations per active set of a second try of the estimate's and the settler's
+#: starts where no start reached a minimum (slow, linear convergence near a singular KKT
+#: matrix; 2 of 600 test queries), before the SLSQP safety net (a thousand times slower).
+RETRY_ITERS = 200
 #: Newton iterations per active set of the tilted guard starts (they only look for a lower
 #: basin; one that does not converge quickly is dropped).
 GUARD_ITERS = 12
@@ -75,6 +84,16 @@ TAUT_GUESS = 1e-3
 #: angle (the uneven robot of the tests: 60 deg about x vs 60 deg about y), and the estimate
 #: of a model trained near one of them lands in its basin.
 TILTED_STARTS = ((50.0, 0.0, 0.0), (-50.0, 0.0, 0.0), (0.0, 50.0, 0.0), (0.0, -50.0, 0.0))
+#: Trust radius (m, rad) of the estimate: its refined minimum is corroborated when it lies
+#: this close to the estimate (the angle only for a strict minimum) and the settler's start
+#: reaches the same minimum; the tilted guards run otherwise. About the controller's model
+#: error 10 mm off the manifold it was trained near (p99 26 mm and 56 deg on the paper's
+#: robot), so that only an estimate that is plainly wrong (a model used far outside its
+#: domain) forces the guards although both starts agree.
+TRUST_RADIUS = (0.02, math.radians(45.0))
+#: Two refinements reached the same minimum when their positions (m) and, for a strict
+#: minimum, rotations (rad) agree this closely (Newton stops at a 1e-11 residual).
+AGREE = (1e-8, 1e-6)
 #: Bisection steps of the neutral representative (the feasible turn about the neutral axis).
 _NEUTRAL_BISECTIONS = 40
 #: A neutral direction whose translation exceeds this (m per rad of turn) is not a turn
@@ -82,9 +101,9 @@ _NEUTRAL_BISECTIONS = 40
 _PURE_TURN = 1e-6
 
 
-@dataclasses.dataclass(frozen=True)
-class FKSolution:
-    """Answer of the exact FK for one query or a batch.
+class FKSolution(NamedTuple):
+    """Answer of the exact FK for one query or a batch (an immutable named tuple: a control
+    loop builds one per tick, and a tuple is the cheapest immutable record).
 
     Attributes:
         pose: ``(6,)`` or ``(m, 6)`` poses, m and rad (NaN where infeasible; the learned
@@ -116,7 +135,7 @@ class FKSolution:
 
 def _starts(robot: Robot, L: FloatArray, estimate: FloatArray) -> FloatArray:
     """``(k, m, 6)`` start poses: the estimate, the balls' level start of the settler, and
-    the estimate's position tilted by :data:`TILTED_STARTS`."""
+    the estimate's position tilted by :data:`TILTED_STARTS` (the guards)."""
     balls, has = lowest_point_in_balls(robot.anchors - robot.attachments, L)
     settler = np.zeros_like(estimate)
     settler[:, :3] = np.where(has[:, None], balls, estimate[:, :3])
@@ -145,29 +164,65 @@ def _refine_lowest(robot: Robot, L: FloatArray, starts: FloatArray) -> tuple[NDA
 
     The first start (the estimate) begins with :func:`taut_guess`, the others with every cable
     taut; the estimate and the settler's start may take :data:`ITERS` Newton iterations per
-    active set, the tilted guards :data:`GUARD_ITERS` (a guard that does not converge quickly
-    is dropped).
+    active set (steps capped by :data:`STEP_LIMIT`), the tilted
+    guards :data:`GUARD_ITERS` (a guard that does not converge quickly is dropped); the guards
+    run only where the first two are not :func:`_corroborated`.
 
     Returns ``(pose, tension, taut, neutral, found)`` with ``(m, ...)`` arrays.
     """
     k, m, _ = starts.shape
     n = L.shape[1]
-    def run(first: int, last: int, taut: NDArray, iters: int) -> tuple:
-        count = (last - first) * m
-        return kkt.refine(robot, starts[first:last].reshape(count, 6),
-                          np.tile(L, (last - first, 1)), taut, max_shift=np.inf,
+    def run(first: int, rows: NDArray | slice, iters: int) -> tuple:
+        taut = (taut_guess(robot, starts[0, rows], L[rows]) if first == 0 else
+                np.ones_like(L[rows], dtype=bool))
+        return kkt.refine(robot, starts[first, rows], L[rows], taut, max_shift=np.inf,
                           max_shift_deg=np.inf, step_limit=STEP_LIMIT, iters=iters,
                           rounds=ROUNDS)
 
-    parts = [run(0, 1, taut_guess(robot, starts[0], L), ITERS)]
+    every = slice(None)
+    parts = [run(0, every, ITERS)]
     if k > 1:
-        parts.append(run(1, 2, np.ones((m, n), dtype=bool), ITERS))
+        parts.append(run(1, every, ITERS))
     if k > 2:
-        parts.append(run(2, k, np.ones(((k - 2) * m, n), dtype=bool), GUARD_ITERS))
+        guard = ~_corroborated(parts[0], parts[1], starts[0])
+        tilted = starts[2:, guard]
+        g = int(guard.sum())
+        out = kkt.refine(robot, tilted.reshape(-1, 6), np.tile(L[guard], (k - 2, 1)),
+                         np.ones(((k - 2) * g, n), dtype=bool), max_shift=np.inf,
+                         max_shift_deg=np.inf, step_limit=STEP_LIMIT, iters=GUARD_ITERS,
+                         rounds=ROUNDS)
+        # Samples whose estimate is corroborated skip the guards: those rows are not ok.
+        full = [np.zeros((k - 2, m) + np.shape(a)[1:], dtype=np.asarray(a).dtype)
+                for a in out]
+        for arr, part in zip(full, out, strict=True):
+            arr[:, guard] = np.asarray(part).reshape((k - 2, g) + np.shape(part)[1:])
+        parts.append(tuple(a.reshape((k - 2) * m, *a.shape[2:]) for a in full))
     refined, ten, taut, ok, neutral = (np.concatenate(a) for a in zip(*parts, strict=True))
     best, found = _lowest(refined.reshape(k, m, 6), ok.reshape(k, m))
+    lost = np.flatnonzero(~found)
+    if lost.size:  # the first two starts once more, patiently (as the compiled path)
+        for first in range(min(k, 2)):
+            again = run(first, lost, RETRY_ITERS)
+            for arr, part in zip((refined, ten, taut, ok, neutral), again, strict=True):
+                arr[first * m + lost] = part
+        best, found = _lowest(refined.reshape(k, m, 6), ok.reshape(k, m))
     pick = best * m + np.arange(m)
     return refined[pick], ten[pick], taut[pick], neutral[pick] & found, found
+
+
+def _corroborated(first: tuple, second: tuple, estimate: FloatArray) -> NDArray:
+    """``(m,)`` bool: the estimate's refinement ``first`` and the settler start's ``second``
+    (outputs of :func:`cablefk.physics.kkt.refine`) reached the same local minimum
+    (:data:`AGREE`), within :data:`TRUST_RADIUS` of the ``(m, 6)`` estimate."""
+    pa, _, _, ok_a, neu_a = first
+    pb, _, _, ok_b, neu_b = second
+    ra, rb, re = rotation(pa[:, 3:]), rotation(pb[:, 3:]), rotation(estimate[:, 3:])
+    turn = rotation_angle(np.swapaxes(ra, 1, 2) @ rb)
+    same = (np.linalg.norm(pa[:, :3] - pb[:, :3], axis=1) <= AGREE[0]) & (
+        neu_a | neu_b | (turn <= AGREE[1]))
+    near = (np.linalg.norm(pa[:, :3] - estimate[:, :3], axis=1) <= TRUST_RADIUS[0]) & (
+        neu_a | (rotation_angle(np.swapaxes(re, 1, 2) @ ra) <= TRUST_RADIUS[1]))
+    return ok_a & ok_b & same & near
 
 
 def _slsqp_starts(robot: Robot, L: FloatArray, starts: FloatArray) -> FloatArray:
@@ -221,17 +276,26 @@ _SETUPS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 MIN_ROWS_PER_THREAD = 500
 
 
-def _c_setup(robot: Robot) -> tuple:
-    """The robot and solver constants the C refinement takes (contiguous float64), cached."""
-    key = (STEP_LIMIT, ITERS, ROUNDS, HEIGHT_TIE, TILTED_STARTS, GUARD_ITERS, TAUT_GUESS)
+def _settings() -> tuple:
+    """The solver constants the compiled path takes (a key: tests change them)."""
+    return (STEP_LIMIT, ITERS, ROUNDS, HEIGHT_TIE, TILTED_STARTS, GUARD_ITERS, TAUT_GUESS,
+            TRUST_RADIUS, AGREE, RETRY_ITERS)
+
+
+def _c_setup(robot: Robot) -> object:
+    """The robot and solver constants of the C refinement (a capsule parsed once), cached per
+    robot and rebuilt when a module constant changed."""
+    key = _settings()
     hit = _SETUPS.get(robot)
     if hit is not None and hit[0] == key:
         return hit[1]
     settings = np.array([STEP_LIMIT[0], STEP_LIMIT[1], ITERS, ROUNDS, HEIGHT_TIE, GUARD_ITERS,
-                         TAUT_GUESS], dtype=float)
+                         TAUT_GUESS, *TRUST_RADIUS, *AGREE, RETRY_ITERS],
+                        dtype=float)
     tilts = np.radians(np.asarray(TILTED_STARTS, dtype=float)).reshape(-1, 3)
-    setup = (np.ascontiguousarray(robot.anchors), np.ascontiguousarray(robot.attachments),
-             float(robot.weight), settings, np.ascontiguousarray(tilts))
+    setup = _exactfk.make_setup(np.ascontiguousarray(robot.anchors, dtype=float),
+                                np.ascontiguousarray(robot.attachments, dtype=float),
+                                float(robot.weight), settings, np.ascontiguousarray(tilts))
     _SETUPS[robot] = (key, setup)
     return setup
 
@@ -254,11 +318,11 @@ def _solve_c(robot: Robot, L: FloatArray, est: FloatArray, threads: int = 1
     est = np.ascontiguousarray(est, dtype=float)
     threads = max(1, min(int(threads), m // MIN_ROWS_PER_THREAD))
     if threads == 1:
-        _exactfk.solve(*setup, L, est, pose, tension, taut, res, code)
+        _exactfk.solve(setup, L, est, pose, tension, taut, res, code)
     else:
         edges = np.linspace(0, m, threads + 1).round().astype(int)
         with ThreadPoolExecutor(max_workers=threads) as pool:
-            jobs = [pool.submit(_exactfk.solve, *setup, L[a:b], est[a:b], pose[a:b],
+            jobs = [pool.submit(_exactfk.solve, setup, L[a:b], est[a:b], pose[a:b],
                                 tension[a:b], taut[a:b], res[a:b], code[a:b])
                     for a, b in zip(edges[:-1], edges[1:], strict=True)]
             for job in jobs:
@@ -392,33 +456,46 @@ def _extrapolated(model, L: FloatArray) -> NDArray:
     return np.any((feats < lo) | (feats > hi), axis=1)
 
 
-def _one_length_set(L: object, n: int) -> bool:
-    """A float64 ``(n,)`` array of finite positive lengths (the control loop's query)."""
-    return (type(L) is np.ndarray and L.shape == (n,) and L.dtype == np.float64
-            and all(0.0 < v < math.inf for v in L.tolist()))
+def _model_setup(model) -> tuple:
+    """``(setup, lo, hi)`` of one query on the compiled path, cached on the model (one
+    attribute lookup per query): the robot's capsule (:func:`_c_setup`) and the training box
+    of the lengths (None for a model whose inputs do not hold the lengths). Rebuilt when the
+    robot, the regressors or a solver constant changed."""
+    hit = model.__dict__.get("_exact_setup")
+    key = _settings()
+    if (hit is not None and hit[0] is model.robot and hit[1] is model.models[0]
+            and hit[2] == key):
+        return hit[3]
+    lo = hi = None
+    if model.features != "trilateration":
+        n = model.robot.n_cables
+        lo, hi = (np.ascontiguousarray(b[-n:], dtype=float) for b in _training_box(model))
+    value = (_c_setup(model.robot), lo, hi)
+    model.__dict__["_exact_setup"] = (model.robot, model.models[0], key, value)
+    return value
 
 
-def _solve_one_c(model, L: FloatArray) -> FKSolution:
-    """One query on the compiled path with as little Python around it as possible (the
-    control loop's call): the same answer as the batch path."""
-    robot, n = model.robot, len(L)
-    est = model.predict(L)
-    pose, ten, taut = np.empty((1, 6)), np.empty((1, n)), np.empty((1, n))
-    res, code = np.empty(1), np.empty(1)
-    _exactfk.solve(*_c_setup(robot), L[None], est[None], pose, ten, taut, res, code)
-    status = STATUSES[int(code[0])]
-    if status == "failed":  # the numpy path's SLSQP safety net
-        out = _solve_numpy(robot, L[None], est[None])
-        pose, ten, res, status = out["pose"], out["tension"], out["residual"], out["status"][0]
-        taut = out["taut"]
-    lo, hi = _training_box(model)
-    if model.features == "trilateration":
+def _solve_one_c(model, L: FloatArray) -> FKSolution | None:
+    """One ``(n,)`` float64 query on the compiled path with as little Python around it as
+    possible (the control loop's call): the same answer as the batch path. None when a length
+    is not finite and positive (the caller's checks then raise the error)."""
+    setup, lo, hi = _model_setup(model)
+    try:
+        est = model.predict(L)
+    except ValueError:
+        return None
+    out = _exactfk.solve_one(setup, L, est, lo, hi)
+    if out is None:
+        return None
+    pose, ten, taut, res, code, extra = out
+    status = STATUSES[code]
+    if code == 3:  # failed: the numpy path's SLSQP safety net
+        again = _solve_numpy(model.robot, L[None], est[None])
+        pose, ten, taut = again["pose"][0], again["tension"][0], again["taut"][0]
+        res, status = float(again["residual"][0]), str(again["status"][0])
+    if extra is None:
         extra = bool(_extrapolated(model, L[None])[0])
-    else:
-        extra = any(v < a or v > b for v, a, b in zip(L.tolist(), lo[-n:].tolist(),
-                                                      hi[-n:].tolist(), strict=True))
-    return FKSolution(pose[0], ten[0], np.asarray(taut[0]) > 0.5, float(res[0]), str(status),
-                      est, extra)
+    return FKSolution(pose, ten, taut, res, status, est, extra)
 
 
 def solve(model, lengths: ArrayLike, threads: int | None = None) -> FKSolution:
@@ -437,13 +514,20 @@ def solve(model, lengths: ArrayLike, threads: int | None = None) -> FKSolution:
         raise ValueError("model: the FK model holds no robot, so its lengths cannot be solved "
                          "exactly; fit it with robot=Robot(...) or load a model file saved "
                          "with one")
+    if (BACKEND == "c" and type(lengths) is np.ndarray and lengths.dtype == np.float64
+            and lengths.shape == (model.robot.n_cables,) and model.models):
+        # Fast path (control loop): one float64 length set, checked in C (a length that is
+        # not finite and positive, or a strided array, goes on to the checks below).
+        one = _solve_one_c(model, lengths)
+        if one is not None:
+            return one
     model._check_fitted()
-    n = model.robot.n_cables
-    # Fast path (control loop): one checked float64 length set, straight to the refinement.
-    L = lengths if _one_length_set(lengths, n) else check_lengths(lengths, n, "lengths",
-                                                                    max_ndim=2)
+    L = check_lengths(lengths, model.robot.n_cables, "lengths", max_ndim=2)
     if L.ndim == 1 and BACKEND == "c":
-        return _solve_one_c(model, np.ascontiguousarray(L, dtype=float))
+        one = _solve_one_c(model, np.ascontiguousarray(L, dtype=float))
+        if one is None:  # check_lengths passed it, so this cannot happen
+            raise ValueError("lengths: expected finite positive cable lengths (m)")
+        return one
     if L.ndim == 1:
         estimate = model.predict(L)[None]
         out = _solve_numpy(model.robot, L[None], estimate)

@@ -11,6 +11,7 @@ Units: lengths in m; pose ``[x, y, z]`` in m and ``[alpha, beta, gamma]`` in rad
 
 from __future__ import annotations
 
+import functools
 import json
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -26,6 +27,15 @@ from cablefk.learn import kernel as _kernel
 from cablefk.learn.lolimot import FusedLoLiMoT, LoLiMoTRegressor
 from cablefk.learn.selection import StoppingRule, paper_rule_count, trim_to_budget
 from cablefk.model.robot import Robot, check_lengths
+
+
+@functools.cache
+def _exact_module():
+    """:mod:`cablefk.learn.exact`, imported on first use (it loads the statics stack), then
+    looked up for the price of a cached call (the control loop's solve)."""
+    from cablefk.learn import exact
+
+    return exact
 
 FloatArray = NDArray[np.float64]
 
@@ -103,6 +113,7 @@ class FKModel:
     def __getstate__(self) -> dict[str, Any]:
         state = dict(self.__dict__)
         state["_query"] = None  # a C object; rebuilt on unpickling
+        state.pop("_exact_setup", None)  # cablefk.learn.exact's cache (a C capsule)
         return state
 
     def __setstate__(self, state: dict[str, Any]) -> None:
@@ -256,9 +267,7 @@ class FKModel:
         residual and a status ``"exact"``, ``"neutral"``, ``"infeasible"`` or ``"failed"``);
         see :mod:`cablefk.learn.exact` for what each status guarantees.
         """
-        from cablefk.learn import exact  # exact imports this module's neighbours only
-
-        return exact.solve(self, L, threads)
+        return _exact_module().solve(self, L, threads)
 
     # ----------------------------------------------------------------- storage
     def to_dict(self) -> dict[str, Any]:

@@ -8,8 +8,10 @@
  *
  *   1. infeasible if the outer balls |c - a_i| <= L_i + |b_i| do not meet (closed form);
  *   2. starts: the estimate (first active set: the cables near their length there), the
- *      zero-angle lowest point of the balls |c - (a_i - b_i)| <= L_i, and the estimate's
- *      position at the given tilts (these guards start all taut and get guard_iters);
+ *      zero-angle lowest point of the balls |c - (a_i - b_i)| <= L_i, and, unless these two
+ *      reach the same accepted minimum within the trust radius of the estimate
+ *      (corroborated), the estimate's position at the given tilts (these guards start all
+ *      taut and get guard_iters);
  *   3. from each start: damped Newton on the KKT conditions of eq. 5 with an active set
  *      (drop the most negative tension, else add the most overlong slack cable), then the
  *      second-order test on the taut cables' tangent space (one-sided Jacobi SVD of the
@@ -43,7 +45,8 @@ typedef struct {
     int n;
     double a[MAXN][3], b[MAXN][3], barm[MAXN], weight;
     double step_c, step_w, height_tie, taut_guess;
-    int iters, rounds, ntilt, guard_iters;
+    double trust_c, trust_w, agree_c, agree_w;
+    int iters, rounds, ntilt, guard_iters, retry_iters;
     double tilt[MAXSTARTS][3];
 } Setup;
 
@@ -96,30 +99,37 @@ static void cross(const double *x, const double *y, double *z) {
     z[2] = x[0] * y[1] - x[1] * y[0];
 }
 
-/* Solve A x = y (k x k, row-major, overwritten) by Gaussian elimination, partial pivoting. */
+/* Solve A x = y (k x k, row-major, overwritten) by Gaussian elimination, partial pivoting.
+ * One division per column (its pivot's reciprocal): divisions are the slow part of so small
+ * a system. */
 static int lin_solve(int k, double *A, double *y) {
+    double inv[MAXS];
     for (int c = 0; c < k; c++) {
         int p = c;
+        double big = fabs(A[c * k + c]);
         for (int r = c + 1; r < k; r++)
-            if (fabs(A[r * k + c]) > fabs(A[p * k + c])) p = r;
-        if (A[p * k + c] == 0.0 || !isfinite(A[p * k + c])) return 0;
+            if (fabs(A[r * k + c]) > big) { p = r; big = fabs(A[r * k + c]); }
+        if (big == 0.0 || !isfinite(big)) return 0;
         if (p != c) {
-            for (int j = 0; j < k; j++) {
+            for (int j = c; j < k; j++) {
                 double t = A[c * k + j]; A[c * k + j] = A[p * k + j]; A[p * k + j] = t;
             }
             double t = y[c]; y[c] = y[p]; y[p] = t;
         }
+        const double *pivot = A + c * k;
+        inv[c] = 1.0 / pivot[c];
         for (int r = c + 1; r < k; r++) {
-            double f = A[r * k + c] / A[c * k + c];
+            double *row = A + r * k;
+            double f = row[c] * inv[c];
             if (f == 0.0) continue;
-            for (int j = c; j < k; j++) A[r * k + j] -= f * A[c * k + j];
+            for (int j = c + 1; j < k; j++) row[j] -= f * pivot[j];
             y[r] -= f * y[c];
         }
     }
     for (int r = k - 1; r >= 0; r--) {
         double s = y[r];
         for (int j = r + 1; j < k; j++) s -= A[r * k + j] * y[j];
-        y[r] = s / A[r * k + r];
+        y[r] = s * inv[r];
     }
     return 1;
 }
@@ -308,8 +318,10 @@ static int newton(const Setup *S, double *c, double R[3][3], const double *L, co
     wrench_rows(n, r, u, g);
     initial_tensions(S, g, taut, lam);
     for (int it = 0; it <= iters; it++) {
-        cable_terms(S, c, R, r, u, rho);
-        wrench_rows(n, r, u, g);
+        if (it > 0) {  /* the first pass uses the terms of the start, computed above */
+            cable_terms(S, c, R, r, u, rho);
+            wrench_rows(n, r, u, g);
+        }
         double res[MAXS], size = 0;
         int finite = 1;
         for (int j = 0; j < 6; j++) {
@@ -329,19 +341,30 @@ static int newton(const Setup *S, double *c, double R[3][3], const double *L, co
         for (int j = 0; j < k; j++) finite &= isfinite(res[j]);
         if (size < NEWTON_TOL && finite) return 1;
         if (!finite || it == iters) return 0;
-        double H[6][6], A[MAXS * MAXS], step[MAXS];
+        /* The KKT system [H -G^T; -G_taut 0; 0 I_slack] step = -res. A slack cable's row
+         * says its multiplier step is -lam_i: moved to the right-hand side, the system to
+         * factor has 6 + (taut count) unknowns instead of 6 + n. */
+        double H[6][6], A[MAXS * MAXS], y[MAXS], step[MAXS];
+        int idx[MAXN], nt = 0;
+        for (int i = 0; i < n; i++) if (taut[i]) idx[nt++] = i;
+        int kt = 6 + nt;
         lagrangian_hessian(n, r, u, rho, lam, H);
-        memset(A, 0, sizeof(double) * k * k);
+        for (int i = 0; i < n; i++) step[6 + i] = taut[i] ? 0.0 : -res[6 + i];
         for (int x = 0; x < 6; x++) {
-            for (int y = 0; y < 6; y++) A[x * k + y] = H[x][y] + (x == y) * 1e-10 * scale;
-            for (int i = 0; i < n; i++) A[x * k + 6 + i] = -g[i][x];
+            double b = -res[x];
+            for (int y2 = 0; y2 < 6; y2++) A[x * kt + y2] = H[x][y2] + (x == y2) * 1e-10 * scale;
+            for (int q = 0; q < nt; q++) A[x * kt + 6 + q] = -g[idx[q]][x];
+            for (int i = 0; i < n; i++) if (!taut[i]) b += g[i][x] * step[6 + i];
+            y[x] = b;
         }
-        for (int i = 0; i < n; i++) {
-            for (int y = 0; y < 6; y++) A[(6 + i) * k + y] = taut[i] ? -g[i][y] : 0.0;
-            A[(6 + i) * k + 6 + i] = taut[i] ? 0.0 : 1.0;
+        for (int q = 0; q < nt; q++) {
+            for (int y2 = 0; y2 < 6; y2++) A[(6 + q) * kt + y2] = -g[idx[q]][y2];
+            for (int q2 = 0; q2 < nt; q2++) A[(6 + q) * kt + 6 + q2] = 0.0;
+            y[6 + q] = -res[6 + idx[q]];
         }
-        for (int j = 0; j < k; j++) step[j] = -res[j];
-        if (!lin_solve(k, A, step)) return 0;
+        if (!lin_solve(kt, A, y)) return 0;
+        for (int x = 0; x < 6; x++) step[x] = y[x];
+        for (int q = 0; q < nt; q++) step[6 + idx[q]] = y[6 + q];
         double nc = sqrt(step[0] * step[0] + step[1] * step[1] + step[2] * step[2]);
         double nw = sqrt(step[3] * step[3] + step[4] * step[4] + step[5] * step[5]);
         double over = nc / S->step_c > nw / S->step_w ? nc / S->step_c : nw / S->step_w;
@@ -458,14 +481,56 @@ static int accepted(const Setup *S, Refined *f) {
     if (!f->tested) {
         int second, strict, ld[MAXN], dummy;
         double tol_t = 1e-9 * S->weight;
-        second_order(S, f->c, f->R, f->lam, f->active, &second, &dummy);
-        for (int i = 0; i < S->n; i++) ld[i] = f->active[i] && f->lam[i] > tol_t;
-        second_order(S, f->c, f->R, f->lam, ld, &dummy, &strict);
+        int same = 1;
+        for (int i = 0; i < S->n; i++) {
+            ld[i] = f->active[i] && f->lam[i] > tol_t;
+            same &= ld[i] == f->active[i];
+        }
+        /* Strictness on the loaded cables only (as kkt.refine); the same test when every
+         * active cable carries load, the common case. */
+        second_order(S, f->c, f->R, f->lam, f->active, &second, &strict);
+        if (!same) second_order(S, f->c, f->R, f->lam, ld, &dummy, &strict);
         f->ok = second;
         f->strict = strict;
         f->tested = 1;
     }
     return f->ok;
+}
+
+/* Angle (rad) of the rotation A^T B, as kkt.rotation_angle. */
+static double rotation_between(double A[3][3], double B[3][3]) {
+    double tr = 0;
+    for (int x = 0; x < 3; x++)
+        for (int z = 0; z < 3; z++) tr += A[z][x] * B[z][x];
+    double cosine = 0.5 * (tr - 1.0);
+    cosine = cosine > 1.0 ? 1.0 : (cosine < -1.0 ? -1.0 : cosine);
+    return acos(cosine);
+}
+
+/* The estimate's minimum is corroborated (the tilted guards are skipped) when the estimate's
+ * start and the settler's start reach the same accepted minimum (positions within agree_c,
+ * rotations within agree_w unless neutral) and that minimum lies within the trust radius of
+ * the estimate (trust_c, and trust_w unless neutral), as exact._corroborated. */
+static int corroborated(const Setup *S, Refined f[], const double *e) {
+    Refined *a = &f[0], *b = &f[1];
+    if (!a->kkt || !b->kkt) return 0;
+    double dc = 0, de = 0, Re[3][3];
+    for (int j = 0; j < 3; j++) {
+        dc += (a->c[j] - b->c[j]) * (a->c[j] - b->c[j]);
+        de += (a->c[j] - e[j]) * (a->c[j] - e[j]);
+    }
+    double dw = rotation_between(a->R, b->R);
+    int same_set = 1;
+    for (int i = 0; i < S->n; i++) same_set &= a->active[i] == b->active[i];
+    /* The same point to well below the agreement tolerance: one second-order test serves. */
+    if (same_set && sqrt(dc) <= S->agree_c && dw <= S->agree_w && !b->tested && accepted(S, a)) {
+        b->tested = 1; b->ok = a->ok; b->strict = a->strict;
+    }
+    if (!accepted(S, a) || !accepted(S, b)) return 0;
+    int neutral = !a->strict || !b->strict;
+    if (sqrt(dc) > S->agree_c || (!neutral && dw > S->agree_w)) return 0;
+    rot_from_angles(e + 3, Re);
+    return sqrt(de) <= S->trust_c && (!a->strict || rotation_between(Re, a->R) <= S->trust_w);
 }
 
 /* ------------------------------------------------------------- lowest point in balls */
@@ -599,6 +664,23 @@ static double residual(const Setup *S, const double *pose, const double *L, cons
     return f > m ? (f > err ? f : err) : (m > err ? m : err);
 }
 
+/* Height of the lowest accepted minimum among the k refined starts (INFINITY if none): order
+ * is sorted by height, KKT points first, and the second-order test runs lazily, lowest KKT
+ * point first, so most starts never need it. */
+static double lowest_accepted(const Setup *S, Refined f[], int order[], int k) {
+    for (int i = 0; i < k; i++)
+        for (int j = i + 1; j < k; j++) {
+            double zi = f[order[i]].kkt ? f[order[i]].c[2] : INFINITY;
+            double zj = f[order[j]].kkt ? f[order[j]].c[2] : INFINITY;
+            if (zj < zi || (zj == zi && order[j] < order[i])) {
+                int t = order[i]; order[i] = order[j]; order[j] = t;
+            }
+        }
+    for (int i = 0; i < k && f[order[i]].kkt; i++)
+        if (accepted(S, &f[order[i]])) return f[order[i]].c[2];
+    return INFINITY;
+}
+
 /* ------------------------------------------------------------------------- one sample */
 static int solve_one(const Setup *S, const double *L, const double *est, double *pose,
                      double *ten, int *taut, double *res) {
@@ -640,22 +722,28 @@ static int solve_one(const Setup *S, const double *L, const double *est, double 
         for (int i = 0; i < n; i++) { guess[i] = rho[i] >= L[i] - S->taut_guess; any |= guess[i]; all[i] = 1; }
         if (!any) for (int i = 0; i < n; i++) guess[i] = 1;
     }
-    for (int s = 0; s < k; s++) {
-        refine_kkt(S, starts[s], L, s == 0 ? guess : all, s < 2 ? S->iters : S->guard_iters,
-                   &f[s]);
-        order[s] = s;
-    }
-    for (int i = 0; i < k; i++)
-        for (int j = i + 1; j < k; j++) {
-            double zi = f[order[i]].kkt ? f[order[i]].c[2] : INFINITY;
-            double zj = f[order[j]].kkt ? f[order[j]].c[2] : INFINITY;
-            if (zj < zi || (zj == zi && order[j] < order[i])) {
-                int t = order[i]; order[i] = order[j]; order[j] = t;
-            }
+    refine_kkt(S, starts[0], L, guess, S->iters, &f[0]);
+    refine_kkt(S, starts[1], L, all, S->iters, &f[1]);
+    order[0] = 0;
+    order[1] = 1;
+    if (!corroborated(S, f, e)) {  /* else the guards would only confirm it */
+        for (int s = 2; s < k; s++) {
+            refine_kkt(S, starts[s], L, all, S->guard_iters, &f[s]);
+            order[s] = s;
         }
-    double zbest = INFINITY;
-    for (int i = 0; i < k && f[order[i]].kkt; i++)
-        if (accepted(S, &f[order[i]])) { zbest = f[order[i]].c[2]; break; }
+    } else {
+        k = 2;
+    }
+    double zbest = lowest_accepted(S, f, order, k);
+    if (!isfinite(zbest)) {
+        /* No start reached a minimum: the estimate's and the settler's starts once more with
+         * retry_iters Newton iterations (slow convergence near a singular KKT matrix), as
+         * exact._refine_lowest; then Python's SLSQP safety net. */
+        refine_kkt(S, starts[0], L, guess, S->retry_iters, &f[0]);
+        refine_kkt(S, starts[1], L, all, S->retry_iters, &f[1]);
+        for (int s = 0; s < k; s++) order[s] = s;
+        zbest = lowest_accepted(S, f, order, k);
+    }
     if (!isfinite(zbest)) {
         for (int j = 0; j < 6; j++) pose[j] = est[j];
         return 3;
@@ -691,59 +779,154 @@ static int get_array(PyObject *obj, int nd, const char *name, PyArrayObject **ou
     return 1;
 }
 
-/* solve(anchors (n,3), attachments (n,3), weight, settings (7,) [step_c, step_w, iters,
- * rounds, height_tie, guard_iters, taut_guess], tilts (t,3) rad, L (m,n), est (m,6), pose (m,6), ten (m,n),
- * taut (m,n) float 0/1, res (m,), status (m,) float) -> None */
-static PyObject *py_solve(PyObject *self, PyObject *args) {
-    PyObject *o[12];
+#define N_SETTINGS 12
+static const char *CAPSULE = "cablefk.physics._exactfk.Setup";
+
+static void free_setup(PyObject *capsule) {
+    PyMem_Free(PyCapsule_GetPointer(capsule, CAPSULE));
+}
+
+/* make_setup(anchors (n,3), attachments (n,3), weight, settings (14,) [step_c, step_w, iters,
+ * rounds, height_tie, guard_iters, taut_guess, trust_c, trust_w, agree_c, agree_w,
+ * retry_iters],
+ * tilts (t,3) rad) -> capsule: the robot and solver constants, parsed once. */
+static PyObject *py_make_setup(PyObject *self, PyObject *args) {
+    PyObject *o[4];
     double weight;
-    if (!PyArg_ParseTuple(args, "OOdOOOOOOOOO", &o[0], &o[1], &weight, &o[2], &o[3], &o[4],
-                          &o[5], &o[6], &o[7], &o[8], &o[9], &o[10]))
-        return NULL;
-    static const char *names[] = {"anchors", "attachments", "settings", "tilts", "lengths",
-                                  "estimate", "pose", "tension", "taut", "residual", "status"};
-    static const int dims[] = {2, 2, 1, 2, 2, 2, 2, 2, 2, 1, 1};
-    PyArrayObject *a[11];
-    for (int i = 0; i < 11; i++)
+    if (!PyArg_ParseTuple(args, "OOdOO", &o[0], &o[1], &weight, &o[2], &o[3])) return NULL;
+    static const char *names[] = {"anchors", "attachments", "settings", "tilts"};
+    static const int dims[] = {2, 2, 1, 2};
+    PyArrayObject *a[4];
+    for (int i = 0; i < 4; i++)
         if (!get_array(o[i], dims[i], names[i], &a[i])) return NULL;
-    Setup S;
-    S.n = (int)PyArray_DIM(a[0], 0);
-    int m = (int)PyArray_DIM(a[4], 0);
-    if (S.n < 1 || S.n > MAXN || PyArray_DIM(a[4], 1) != S.n || PyArray_DIM(a[5], 0) != m ||
-        PyArray_DIM(a[3], 0) > MAXSTARTS || PyArray_DIM(a[2], 0) != 7) {
+    int n = (int)PyArray_DIM(a[0], 0);
+    if (n < 1 || n > MAXN || PyArray_DIM(a[0], 1) != 3 || PyArray_DIM(a[1], 0) != n ||
+        PyArray_DIM(a[1], 1) != 3 || PyArray_DIM(a[2], 0) != N_SETTINGS ||
+        PyArray_DIM(a[3], 0) > MAXSTARTS || PyArray_DIM(a[3], 1) != 3) {
+        PyErr_SetString(PyExc_ValueError, "anchors: shapes do not fit (n <= 12 cables)");
+        return NULL;
+    }
+    Setup *S = PyMem_Calloc(1, sizeof(Setup));
+    if (S == NULL) return PyErr_NoMemory();
+    const double *an = PyArray_DATA(a[0]), *at = PyArray_DATA(a[1]), *st = PyArray_DATA(a[2]);
+    const double *ti = PyArray_DATA(a[3]);
+    S->n = n;
+    for (int i = 0; i < n; i++) {
+        for (int j = 0; j < 3; j++) { S->a[i][j] = an[3 * i + j]; S->b[i][j] = at[3 * i + j]; }
+        S->barm[i] = sqrt(S->b[i][0] * S->b[i][0] + S->b[i][1] * S->b[i][1] +
+                          S->b[i][2] * S->b[i][2]);
+    }
+    S->weight = weight;
+    S->step_c = st[0]; S->step_w = st[1]; S->iters = (int)st[2]; S->rounds = (int)st[3];
+    S->height_tie = st[4]; S->guard_iters = (int)st[5]; S->taut_guess = st[6];
+    S->trust_c = st[7]; S->trust_w = st[8]; S->agree_c = st[9]; S->agree_w = st[10];
+    S->retry_iters = (int)st[11];
+    S->ntilt = (int)PyArray_DIM(a[3], 0);
+    for (int t = 0; t < S->ntilt; t++)
+        for (int j = 0; j < 3; j++) S->tilt[t][j] = ti[3 * t + j];
+    PyObject *cap = PyCapsule_New(S, CAPSULE, free_setup);
+    if (cap == NULL) PyMem_Free(S);
+    return cap;
+}
+
+static const Setup *get_setup(PyObject *obj) {
+    return (const Setup *)PyCapsule_GetPointer(obj, CAPSULE);
+}
+
+/* solve(setup, L (m,n), est (m,6), pose (m,6), ten (m,n), taut (m,n) float 0/1, res (m,),
+ * status (m,) float) -> None: a batch, without the GIL. */
+static PyObject *py_solve(PyObject *self, PyObject *args) {
+    PyObject *cap, *o[7];
+    if (!PyArg_ParseTuple(args, "OOOOOOOO", &cap, &o[0], &o[1], &o[2], &o[3], &o[4], &o[5],
+                          &o[6]))
+        return NULL;
+    const Setup *S = get_setup(cap);
+    if (S == NULL) return NULL;
+    static const char *names[] = {"lengths", "estimate", "pose", "tension", "taut",
+                                  "residual", "status"};
+    static const int dims[] = {2, 2, 2, 2, 2, 1, 1};
+    PyArrayObject *a[7];
+    for (int i = 0; i < 7; i++)
+        if (!get_array(o[i], dims[i], names[i], &a[i])) return NULL;
+    int m = (int)PyArray_DIM(a[0], 0), n = S->n;
+    int fits = PyArray_DIM(a[0], 1) == n && PyArray_DIM(a[1], 0) == m &&
+               PyArray_DIM(a[1], 1) == 6 && PyArray_DIM(a[2], 0) == m &&
+               PyArray_DIM(a[2], 1) == 6 && PyArray_DIM(a[3], 0) == m &&
+               PyArray_DIM(a[3], 1) == n && PyArray_DIM(a[4], 0) == m &&
+               PyArray_DIM(a[4], 1) == n && PyArray_DIM(a[5], 0) == m &&
+               PyArray_DIM(a[6], 0) == m;
+    if (!fits) {
         PyErr_SetString(PyExc_ValueError, "lengths: shapes do not fit the robot");
         return NULL;
     }
-    const double *an = PyArray_DATA(a[0]), *at = PyArray_DATA(a[1]), *st = PyArray_DATA(a[2]);
-    const double *ti = PyArray_DATA(a[3]);
-    for (int i = 0; i < S.n; i++) {
-        for (int j = 0; j < 3; j++) { S.a[i][j] = an[3 * i + j]; S.b[i][j] = at[3 * i + j]; }
-        S.barm[i] = sqrt(S.b[i][0] * S.b[i][0] + S.b[i][1] * S.b[i][1] + S.b[i][2] * S.b[i][2]);
-    }
-    S.weight = weight;
-    S.step_c = st[0]; S.step_w = st[1]; S.iters = (int)st[2]; S.rounds = (int)st[3];
-    S.height_tie = st[4];
-    S.guard_iters = (int)st[5];
-    S.taut_guess = st[6];
-    S.ntilt = (int)PyArray_DIM(a[3], 0);
-    for (int t = 0; t < S.ntilt; t++)
-        for (int j = 0; j < 3; j++) S.tilt[t][j] = ti[3 * t + j];
-    const double *L = PyArray_DATA(a[4]), *est = PyArray_DATA(a[5]);
-    double *pose = PyArray_DATA(a[6]), *ten = PyArray_DATA(a[7]), *taut = PyArray_DATA(a[8]);
-    double *res = PyArray_DATA(a[9]), *status = PyArray_DATA(a[10]);
+    const double *L = PyArray_DATA(a[0]), *est = PyArray_DATA(a[1]);
+    double *pose = PyArray_DATA(a[2]), *ten = PyArray_DATA(a[3]), *taut = PyArray_DATA(a[4]);
+    double *res = PyArray_DATA(a[5]), *status = PyArray_DATA(a[6]);
     Py_BEGIN_ALLOW_THREADS
     for (int s = 0; s < m; s++) {
         int tt[MAXN];
-        status[s] = solve_one(&S, L + s * S.n, est + 6 * s, pose + 6 * s, ten + s * S.n, tt,
+        status[s] = solve_one(S, L + s * n, est + 6 * s, pose + 6 * s, ten + s * n, tt,
                               res + s);
-        for (int i = 0; i < S.n; i++) taut[s * S.n + i] = tt[i];
+        for (int i = 0; i < n; i++) taut[s * n + i] = tt[i];
     }
     Py_END_ALLOW_THREADS
     Py_RETURN_NONE;
 }
 
+/* solve_one(setup, L (n,), est (6,), lo, hi) -> (pose (6,), tension (n,), taut (n,) bool,
+ * residual, status code, extrapolated) or None when a length is not finite and positive or
+ * the lengths are strided (Python then checks and copies them, or raises its error naming
+ * the argument). lo, hi: (n,) the training box of the
+ * lengths (extrapolated: a length outside it), or None (extrapolated is then None). One
+ * query, its outputs allocated here (the control loop's call). */
+static PyObject *py_solve_one(PyObject *self, PyObject *args) {
+    PyObject *cap, *lo, *eo, *bo, *ho;
+    if (!PyArg_ParseTuple(args, "OOOOO", &cap, &lo, &eo, &bo, &ho)) return NULL;
+    const Setup *S = get_setup(cap);
+    if (S == NULL) return NULL;
+    PyArrayObject *la, *ea, *ba = NULL, *ha = NULL;
+    if (PyArray_Check(lo) && !PyArray_IS_C_CONTIGUOUS((PyArrayObject *)lo)) Py_RETURN_NONE;
+    if (!get_array(lo, 1, "lengths", &la) || !get_array(eo, 1, "estimate", &ea)) return NULL;
+    if (bo != Py_None && (!get_array(bo, 1, "lo", &ba) || !get_array(ho, 1, "hi", &ha)))
+        return NULL;
+    int n = S->n;
+    if (PyArray_DIM(la, 0) != n || PyArray_DIM(ea, 0) != 6 ||
+        (ba != NULL && (PyArray_DIM(ba, 0) != n || PyArray_DIM(ha, 0) != n))) {
+        PyErr_SetString(PyExc_ValueError, "lengths: shapes do not fit the robot");
+        return NULL;
+    }
+    const double *L = PyArray_DATA(la);
+    for (int i = 0; i < n; i++)
+        if (!(L[i] > 0.0 && L[i] < INFINITY)) Py_RETURN_NONE;
+    PyObject *extra = Py_None;
+    if (ba != NULL) {
+        const double *b = PyArray_DATA(ba), *h = PyArray_DATA(ha);
+        extra = Py_False;
+        for (int i = 0; i < n; i++)
+            if (L[i] < b[i] || L[i] > h[i]) extra = Py_True;
+    }
+    npy_intp d6 = 6, dn = n;
+    PyObject *pose = PyArray_SimpleNew(1, &d6, NPY_DOUBLE);
+    PyObject *ten = PyArray_SimpleNew(1, &dn, NPY_DOUBLE);
+    PyObject *taut = PyArray_SimpleNew(1, &dn, NPY_BOOL);
+    if (pose == NULL || ten == NULL || taut == NULL) {
+        Py_XDECREF(pose); Py_XDECREF(ten); Py_XDECREF(taut);
+        return NULL;
+    }
+    int tt[MAXN];
+    double res;
+    int code = solve_one(S, L, PyArray_DATA(ea), PyArray_DATA((PyArrayObject *)pose),
+                         PyArray_DATA((PyArrayObject *)ten), tt, &res);
+    npy_bool *tb = PyArray_DATA((PyArrayObject *)taut);
+    for (int i = 0; i < n; i++) tb[i] = tt[i] != 0;
+    Py_INCREF(extra);
+    return Py_BuildValue("(NNNdiN)", pose, ten, taut, res, code, extra);
+}
+
 static PyMethodDef methods[] = {
+    {"make_setup", py_make_setup, METH_VARARGS, "Robot and solver constants (a capsule)."},
     {"solve", py_solve, METH_VARARGS, "Exact FK of a batch (see cablefk.learn.exact)."},
+    {"solve_one", py_solve_one, METH_VARARGS, "Exact FK of one length set."},
     {NULL, NULL, 0, NULL}};
 
 static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_exactfk",
