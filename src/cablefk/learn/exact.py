@@ -146,7 +146,7 @@ def _starts(robot: Robot, L: FloatArray, estimate: FloatArray) -> FloatArray:
 
 def taut_guess(robot: Robot, poses: FloatArray, L: FloatArray) -> NDArray:
     """``(m, n)`` cables within :data:`TAUT_GUESS` of their length at ``poses`` (all where
-    none is): the first active set of the estimate's refinement."""
+    none is): the first active set of the estimate's and the settler's refinements."""
     guess = robot.ik(poses) >= L - TAUT_GUESS
     return guess | ~guess.any(axis=1, keepdims=True)
 
@@ -162,19 +162,21 @@ def _lowest(poses: FloatArray, ok: NDArray) -> tuple[NDArray, NDArray]:
 def _refine_lowest(robot: Robot, L: FloatArray, starts: FloatArray) -> tuple[NDArray, ...]:
     """Refine ``(k, m, 6)`` starts of ``(m, n)`` lengths; per sample the lowest minimum.
 
-    The first start (the estimate) begins with :func:`taut_guess`, the others with every cable
-    taut; the estimate and the settler's start may take :data:`ITERS` Newton iterations per
-    active set (steps capped by :data:`STEP_LIMIT`), the tilted
-    guards :data:`GUARD_ITERS` (a guard that does not converge quickly is dropped); the guards
-    run only where the first two are not :func:`_corroborated`.
+    The estimate and the settler's start begin with :func:`taut_guess` at their own pose (at
+    the settler's start, the cables that hold the lowest point of the balls: all taut there,
+    30 of 94 paper-robot queries 10 mm off the manifold failed, with the guess 3) and may take
+    :data:`ITERS` Newton iterations per active set (steps capped by :data:`STEP_LIMIT`); the
+    tilted guards start with every cable taut, take :data:`GUARD_ITERS` (a guard that does not
+    converge quickly is dropped) and run only where the first two are not
+    :func:`_corroborated`. Where no start reached a minimum, the first two once more with
+    :data:`RETRY_ITERS`.
 
     Returns ``(pose, tension, taut, neutral, found)`` with ``(m, ...)`` arrays.
     """
     k, m, _ = starts.shape
     n = L.shape[1]
     def run(first: int, rows: NDArray | slice, iters: int) -> tuple:
-        taut = (taut_guess(robot, starts[0, rows], L[rows]) if first == 0 else
-                np.ones_like(L[rows], dtype=bool))
+        taut = taut_guess(robot, starts[first, rows], L[rows])
         return kkt.refine(robot, starts[first, rows], L[rows], taut, max_shift=np.inf,
                           max_shift_deg=np.inf, step_limit=STEP_LIMIT, iters=iters,
                           rounds=ROUNDS)

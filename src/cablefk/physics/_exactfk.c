@@ -7,11 +7,12 @@
  * the same order with the same tolerances:
  *
  *   1. infeasible if the outer balls |c - a_i| <= L_i + |b_i| do not meet (closed form);
- *   2. starts: the estimate (first active set: the cables near their length there), the
- *      zero-angle lowest point of the balls |c - (a_i - b_i)| <= L_i, and, unless these two
- *      reach the same accepted minimum within the trust radius of the estimate
- *      (corroborated), the estimate's position at the given tilts (these guards start all
- *      taut and get guard_iters);
+ *   2. starts: the estimate and the zero-angle lowest point of the balls
+ *      |c - (a_i - b_i)| <= L_i (first active set: the cables near their length there), and,
+ *      unless these two reach the same accepted minimum within the trust radius of the
+ *      estimate (corroborated), the estimate's position at the given tilts (these guards
+ *      start all taut and get guard_iters); where no start reached a minimum, the first two
+ *      once more with retry_iters;
  *   3. from each start: damped Newton on the KKT conditions of eq. 5 with an active set
  *      (drop the most negative tension, else add the most overlong slack cable), then the
  *      second-order test on the taut cables' tangent space (one-sided Jacobi SVD of the
@@ -664,6 +665,19 @@ static double residual(const Setup *S, const double *pose, const double *L, cons
     return f > m ? (f > err ? f : err) : (m > err ? m : err);
 }
 
+/* exact.taut_guess: the cables within taut_guess of their length at a pose (all if none). */
+static void taut_guess(const Setup *S, const double *pose, const double *L, int *guess) {
+    double R[3][3], r[MAXN][3], u[MAXN][3], rho[MAXN];
+    int any = 0;
+    rot_from_angles(pose + 3, R);
+    cable_terms(S, pose, R, r, u, rho);
+    for (int i = 0; i < S->n; i++) {
+        guess[i] = rho[i] >= L[i] - S->taut_guess;
+        any |= guess[i];
+    }
+    if (!any) for (int i = 0; i < S->n; i++) guess[i] = 1;
+}
+
 /* Height of the lowest accepted minimum among the k refined starts (INFINITY if none): order
  * is sorted by height, KKT points first, and the second-order test runs lazily, lowest KKT
  * point first, so most starts never need it. */
@@ -714,16 +728,12 @@ static int solve_one(const Setup *S, const double *L, const double *est, double 
      * test runs lazily, lowest KKT point first, so most starts never need it. */
     Refined f[MAXSTARTS + 3];
     int order[MAXSTARTS + 3];
-    int guess[MAXN], all[MAXN], any = 0;
-    {   /* taut_guess: cables within taut_guess of their length at the estimate */
-        double R[3][3], r[MAXN][3], u[MAXN][3], rho[MAXN];
-        rot_from_angles(e + 3, R);
-        cable_terms(S, e, R, r, u, rho);
-        for (int i = 0; i < n; i++) { guess[i] = rho[i] >= L[i] - S->taut_guess; any |= guess[i]; all[i] = 1; }
-        if (!any) for (int i = 0; i < n; i++) guess[i] = 1;
-    }
+    int guess[MAXN], settler[MAXN], all[MAXN];
+    taut_guess(S, starts[0], L, guess);
+    taut_guess(S, starts[1], L, settler);
+    for (int i = 0; i < n; i++) all[i] = 1;
     refine_kkt(S, starts[0], L, guess, S->iters, &f[0]);
-    refine_kkt(S, starts[1], L, all, S->iters, &f[1]);
+    refine_kkt(S, starts[1], L, settler, S->iters, &f[1]);
     order[0] = 0;
     order[1] = 1;
     if (!corroborated(S, f, e)) {  /* else the guards would only confirm it */
@@ -740,7 +750,7 @@ static int solve_one(const Setup *S, const double *L, const double *est, double 
          * retry_iters Newton iterations (slow convergence near a singular KKT matrix), as
          * exact._refine_lowest; then Python's SLSQP safety net. */
         refine_kkt(S, starts[0], L, guess, S->retry_iters, &f[0]);
-        refine_kkt(S, starts[1], L, all, S->retry_iters, &f[1]);
+        refine_kkt(S, starts[1], L, settler, S->retry_iters, &f[1]);
         for (int s = 0; s < k; s++) order[s] = s;
         zbest = lowest_accepted(S, f, order, k);
     }
