@@ -255,3 +255,28 @@ def test_cli_exact_prints_pose_status_and_tensions(tmp_path, capsys):
     assert main(["fk", "--exact", "--json", str(path), "0.01", "0.01", "0.01", "0.01"]) == 0
     data = json.loads(capsys.readouterr().out)
     assert data["status"] == "infeasible" and data["x"] is None
+
+
+def test_corroboration_needs_both_starts_at_one_minimum_near_the_estimate():
+    pose = np.array([[0.01, 0.02, 0.1, 0.1, -0.05, 0.2]])
+    yes, no = np.array([True]), np.array([False])
+
+    def refined(p, ok=yes, neutral=no):
+        return (np.asarray(p, dtype=float), None, None, ok, neutral)
+
+    assert exact._corroborated(refined(pose), refined(pose), pose)[0]
+    # The settler's start at another minimum, or at none: the guards must run.
+    other = pose + [[0, 0, 2 * exact.AGREE[0], 0, 0, 0]]
+    assert not exact._corroborated(refined(pose), refined(other), pose)[0]
+    assert not exact._corroborated(refined(pose), refined(pose, ok=no), pose)[0]
+    assert not exact._corroborated(refined(pose, ok=no), refined(pose), pose)[0]
+    turned = pose + [[0, 0, 0, 10 * exact.AGREE[1], 0, 0]]
+    assert not exact._corroborated(refined(pose), refined(turned), pose)[0]
+    # ... unless the minimum is neutral (its angles are not set by the lengths).
+    assert exact._corroborated(refined(pose, neutral=yes), refined(turned, neutral=yes), pose)[0]
+    # An estimate beyond the trust radius does not corroborate, in position or in angle.
+    far = pose + [[1.5 * exact.TRUST_RADIUS[0], 0, 0, 0, 0, 0]]
+    assert not exact._corroborated(refined(pose), refined(pose), far)[0]
+    tilted = pose + [[0, 0, 0, 0, 0, 1.2 * exact.TRUST_RADIUS[1]]]
+    assert not exact._corroborated(refined(pose), refined(pose), tilted)[0]
+    assert exact._corroborated(refined(pose, neutral=yes), refined(pose, neutral=yes), tilted)[0]
