@@ -46,7 +46,10 @@ def main(sm) -> None:
     stepped in time.
     Errors are the distance between the true and the desired position over every tick
     (`final` at the last tick). `fk_max_error_mm`: the largest distance between the FK model's
-    estimate and the true position in the run. `max_error_pct` is relative to the workspace
+    estimate and the true position in the run; for `closed_loop_exact_fk` that estimate is the
+    static equilibrium of the commanded lengths to 1e-6 mm, so its `fk_max_error_mm` is how far
+    the moving EE is from rest at its lengths (its swing, and the cables' lag), which no static
+    FK can see and the true-position loop damps. `max_error_pct` is relative to the workspace
     extent {extent * 1e3:.1f} mm: the diagonal of the box of every kept dataset position
     ({', '.join(f'{v * 1e3:.0f}' for v in box)} mm along x, y, z), the workspace the FK model was
     trained on. The paper's numbers (about
