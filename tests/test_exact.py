@@ -280,3 +280,47 @@ def test_corroboration_needs_both_starts_at_one_minimum_near_the_estimate():
     tilted = pose + [[0, 0, 0, 0, 0, 1.2 * exact.TRUST_RADIUS[1]]]
     assert not exact._corroborated(refined(pose), refined(pose), tilted)[0]
     assert exact._corroborated(refined(pose, neutral=yes), refined(pose, neutral=yes), tilted)[0]
+
+
+#: Paper-robot lengths (a 2 mm-off query near the anchors' plane) whose outer balls meet,
+#: although no pose fits: no rotation of the rigid EE leaves room for its centre of mass
+#: (200,000 random rotations checked by hand; the proof covers them all).
+TOO_SHORT_FOR_THE_EE = [0.2406909225, 0.3120883576, 0.3117519369, 0.2230293976]
+
+
+def test_lengths_too_short_for_the_rigid_ee_are_proved_infeasible():
+    from cablefk.physics.balls import lowest_point_in_balls, no_pose_fits, outer_radii
+
+    robot, L = paper_robot(), np.array(TOO_SHORT_FOR_THE_EE)
+    assert lowest_point_in_balls(robot.anchors, outer_radii(robot, L))[1]  # eq. 6 cannot tell
+    assert lowest_equilibrium(robot, L, starts=4).status != "optimal"
+    assert no_pose_fits(robot, L)[0]
+    for backend in ("c", "numpy") if exact.BACKEND == "c" else ("numpy",):
+        out = exact.solve_exact(robot, L, np.array([[-0.08, -0.01, 0.24, 0, 0, 0]]), backend)
+        assert out["status"][0] == "infeasible" and np.all(np.isnan(out["pose"]))
+    assert _model("paper").solve(L).status == "infeasible"
+
+
+@pytest.mark.parametrize("name", sorted(ROBOTS))
+def test_no_pose_fits_never_claims_a_reachable_length_set(name):
+    from cablefk.physics.balls import no_pose_fits
+
+    robot = ROBOTS[name]()
+    rng = np.random.default_rng(3)
+    pos = _positions(robot, 3, rng)
+    poses = np.c_[pos, rng.uniform(-0.4, 0.4, (3, 3))]
+    # Lengths of real poses, a little longer (slack) or exactly at the pose: a pose fits.
+    L = robot.ik(poses) + np.array([[0.0], [1e-4], [0.01]])
+    assert not no_pose_fits(robot, L).any()
+    # Every cable far too short: outer balls apart, proved at once.
+    assert no_pose_fits(robot, 0.2 * L).all()
+
+
+def test_rotation_vectors_to_matrices_is_rodrigues():
+    from scipy.spatial.transform import Rotation
+
+    from cablefk.physics.balls import _rotations
+
+    w = np.random.default_rng(0).normal(size=(40, 3)) * 2
+    w[0] = 0.0
+    np.testing.assert_allclose(_rotations(w), Rotation.from_rotvec(w).as_matrix(), atol=1e-12)

@@ -24,12 +24,15 @@ Statuses (:data:`STATUSES`):
   passes through the centre of mass). The position is exact, the angles are not set by the
   lengths; the representative returned is the most level pose of the neutral family
   (largest ``R[2, 2]``) that keeps every cable within its length.
-- ``"infeasible"``: the outer balls of eq. 6 (radius ``L_i + |b_i|`` about ``a_i``) do not
-  meet, so no pose satisfies the lengths (a proof, computed in closed form by
-  :func:`cablefk.physics.balls.lowest_point_in_balls`). The pose is NaN.
-- ``"failed"``: no start converged to a local minimum, nor the refinement of an SLSQP
-  solve of eq. 5 from the same starts (the safety net, rare and slow); the pose is the
-  learned estimate, flagged, never passed off as exact.
+- ``"infeasible"``: no pose satisfies the lengths, proved: the outer balls of eq. 6 (radius
+  ``L_i + |b_i|`` about ``a_i``) do not meet (closed form,
+  :func:`cablefk.physics.balls.lowest_point_in_balls`), or, where they meet but no start
+  reached a minimum, a covering of the rotations shows that no rotation leaves room for the
+  centre of mass (:func:`cablefk.physics.balls.no_pose_fits`, tens of milliseconds). The
+  pose is NaN.
+- ``"failed"``: no start converged to a local minimum, no proof of infeasibility was found,
+  nor did the refinement of an SLSQP solve of eq. 5 from the same starts succeed (the safety
+  net, rare and slow); the pose is the learned estimate, flagged, never passed off as exact.
 
 Units SI: lengths m, poses ``[x, y, z, alpha, beta, gamma]`` in m and rad, tensions N.
 """
@@ -47,7 +50,7 @@ from numpy.typing import ArrayLike, NDArray
 from cablefk import extensions
 from cablefk.model.robot import Robot, angles_from_rotation, check_lengths, rotation, rotation_angle
 from cablefk.physics import kkt
-from cablefk.physics.balls import lowest_point_in_balls, outer_radii
+from cablefk.physics.balls import lowest_point_in_balls, no_pose_fits, outer_radii
 
 FloatArray = NDArray[np.float64]
 
@@ -352,8 +355,13 @@ def _solve_numpy(robot: Robot, L: FloatArray, est: FloatArray) -> dict[str, NDAr
         for arr, part in zip((pose, tension, taut, neutral, found), parts, strict=True):
             arr[rows] = part
         lost = rows[~found[rows]]
+        if lost.size:  # no start reached a minimum: lengths too short for the rigid EE?
+            proved = no_pose_fits(robot, L[lost])
+            possible[lost[proved]] = False
+            starts = starts[:, ~found[rows]][:, ~proved]
+            lost = lost[~proved]
         if lost.size:
-            back = _slsqp_starts(robot, L[lost], starts[:, ~found[rows]])
+            back = _slsqp_starts(robot, L[lost], starts)
             again = np.all(np.isfinite(back[0]), axis=1)
             if again.any():
                 parts = _refine_lowest(robot, L[lost[again]], back[:, again])

@@ -129,3 +129,68 @@ def default_start(robot: Robot, lengths: ArrayLike) -> tuple[FloatArray, NDArray
     poses = np.concatenate([point, np.where(has_start[:, None], 0.0, np.nan) * np.ones((1, 3))],
                            axis=1)
     return poses, has_start, possible
+
+
+#: Extra radius (m) of every ball in :func:`no_pose_fits`, so that rounding in the closed-form
+#: candidates cannot turn a sliver of an intersection into a proof of emptiness.
+PROOF_MARGIN = 1e-7
+
+
+def no_pose_fits(robot: Robot, lengths: ArrayLike, max_cells: int = 20_000,
+                 min_radius: float = 1e-3) -> NDArray:
+    """``(m,)`` bool: a proof that no pose keeps every cable within its length.
+
+    The outer balls of eq. 6 (:func:`outer_radii`) prove it only when they do not meet; for
+    lengths just too short for the rigid EE they do meet. This covers the rotations instead:
+    every rotation is ``exp(w)`` with ``|w| <= pi``; a cube of rotation vectors with centre
+    ``w0`` and half-diagonal ``r`` holds only rotations within angle ``r`` of ``R0 = exp(w0)``
+    (``exp`` is 1-Lipschitz on SO(3)), which move attachment ``i`` by at most ``r |b_i|``. So
+    if the balls of radius ``L_i + r |b_i|`` about ``a_i - R0 b_i`` do not meet, no pose with a
+    rotation in the cube fits; a cube that is not excluded is split in eight. The proof holds
+    when every cube is excluded; it is abandoned (False) past ``max_cells`` cubes or below a
+    half-diagonal of ``min_radius`` rad.
+
+    Args:
+        robot: the robot; lengths: ``(n,)`` or ``(m, n)`` cable lengths, m.
+        max_cells: most cubes tested per length set; min_radius: smallest cube, rad.
+    """
+    L = np.atleast_2d(np.asarray(lengths, dtype=float))
+    out = np.array([_no_pose_fits_one(robot, row, max_cells, min_radius) for row in L])
+    return out if np.ndim(lengths) > 1 else out[:1]
+
+
+def _no_pose_fits_one(robot: Robot, L: FloatArray, max_cells: int, min_radius: float) -> bool:
+    """:func:`no_pose_fits` of one ``(n,)`` length set."""
+    arm = np.linalg.norm(robot.attachments, axis=1)
+    h = 2 * np.pi / 6
+    axis = -np.pi + h * (np.arange(6) + 0.5)
+    centres = np.stack(np.meshgrid(axis, axis, axis, indexing="ij"), axis=-1).reshape(-1, 3)
+    half = h / 2
+    tested = 0
+    while len(centres):
+        radius = half * np.sqrt(3.0)
+        # Cubes entirely outside |w| <= pi hold no rotation vector that is needed.
+        centres = centres[np.linalg.norm(centres, axis=1) - radius <= np.pi]
+        tested += len(centres)
+        if tested > max_cells or radius < min_radius:
+            return False
+        rot = _rotations(centres)
+        balls = robot.anchors[None] - np.einsum("kij,nj->kni", rot, robot.attachments)
+        radii = np.broadcast_to(L + radius * arm + PROOF_MARGIN, balls.shape[:2])
+        _, meet = lowest_point_in_balls(balls, radii)
+        half /= 2
+        offsets = half * np.array(list(itertools.product((-1.0, 1.0), repeat=3)))
+        centres = (centres[meet][:, None, :] + offsets[None]).reshape(-1, 3)
+    return True
+
+
+def _rotations(w: FloatArray) -> FloatArray:
+    """``(k, 3, 3)`` rotation matrices of ``(k, 3)`` rotation vectors (Rodrigues), rad."""
+    theta = np.linalg.norm(w, axis=1)
+    k = np.zeros((len(w), 3, 3))
+    k[:, 0, 1], k[:, 0, 2], k[:, 1, 2] = -w[:, 2], w[:, 1], -w[:, 0]
+    k -= np.swapaxes(k, 1, 2)
+    safe = np.where(theta > 1e-12, theta, 1.0)
+    a = np.where(theta > 1e-12, np.sin(theta) / safe, 1.0)
+    b = np.where(theta > 1e-12, (1 - np.cos(theta)) / safe**2, 0.5)
+    return np.eye(3) + a[:, None, None] * k + b[:, None, None] * (k @ k)
