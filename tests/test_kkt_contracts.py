@@ -12,6 +12,7 @@ import pytest
 
 from cablefk.model.robot import Robot
 from cablefk.physics.kkt import refine, residual, swing_frequencies
+from cablefk.physics.statics import lowest_equilibrium
 
 from .conftest import paper_robot
 
@@ -255,3 +256,83 @@ def test_a_start_without_taut_cables_is_not_refined_and_not_ok():
     pose, tension, taut, ok, neutral = refine(robot, start, lengths, np.zeros((1, 4), bool))
     assert not ok[0] and not neutral[0] and not taut.any() and np.all(tension == 0)
     np.testing.assert_allclose(pose[0], start, atol=1e-12)
+
+
+def _paper_rest(taut_idx, mass=None):
+    """Rest pose of the paper's robot hanging from the cables ``taut_idx`` (the others 1 m
+    longer, slack), from eq. 5; the robot itself (its mass optionally replaced)."""
+    robot = paper_robot()
+    lengths = robot.ik([0.0, 0.0, 0.1, 0.0, 0.0, 0.0])
+    lengths[[i for i in range(4) if i not in taut_idx]] += 1.0
+    eq = lowest_equilibrium(robot, lengths, starts=8, seed=0)
+    if mass is not None:
+        robot = Robot(anchors=robot.anchors, attachments=robot.attachments, mass=mass,
+                      inertia=np.asarray(robot.inertia) * mass / robot.mass)
+    return robot, eq.pose, lengths, eq.taut
+
+
+def test_neutral_and_strict_minima_of_one_rank_in_one_batch_are_judged_apart():
+    """Two taut cables each. On the diagonal pair (0, 2) the attachment line passes through
+    the centre of mass: the EE turns about it without changing height (neutral). On the
+    adjacent pair (0, 1) it hangs 1 cm below that line, a pendulum (strict). The strictness
+    of a row must not depend on the other rows of the batch with the same rank."""
+    robot, diag, l_diag, t_diag = _paper_rest([0, 2])
+    _, adj, l_adj, t_adj = _paper_rest([0, 1])
+    assert t_diag.tolist() == [True, False, True, False]
+    assert t_adj.tolist() == [True, True, False, False]
+    alone = [refine(robot, p[None], lv[None], t[None])[4][0]
+             for p, lv, t in ((diag, l_diag, t_diag), (adj, l_adj, t_adj))]
+    assert alone == [True, False]
+    pose, tension, taut, ok, neutral = refine(robot, np.array([diag, adj, diag]),
+                                              np.array([l_diag, l_adj, l_diag]),
+                                              np.array([t_diag, t_adj, t_diag]))
+    assert ok.tolist() == [True, True, True]
+    assert neutral.tolist() == [True, False, True]
+    assert taut.tolist() == [t_diag.tolist(), t_adj.tolist(), t_diag.tolist()]
+
+
+@pytest.mark.parametrize("mass", [1e-5, 1e-7])
+def test_the_neutral_flag_does_not_depend_on_the_unit_of_mass(mass):
+    """The same geometry 10 mg / 0.1 mg light: every eigenvalue of the reduced Hessian scales
+    with the weight, so the second-order verdicts must stay those of the 0.6 kg robot (all
+    four taut: strict; two diagonal cables: neutral; two adjacent: strict)."""
+    cases = [_paper_rest(idx) for idx in ([0, 1, 2, 3], [0, 2], [0, 1])]
+    poses = np.array([c[1] for c in cases])
+    lengths = np.array([c[2] for c in cases])
+    taut = np.array([c[3] for c in cases])
+    heavy = refine(cases[0][0], poses, lengths, taut)
+    light_robot = _paper_rest([0, 1, 2, 3], mass)[0]
+    light = refine(light_robot, poses, lengths, taut)
+    assert heavy[3].tolist() == [True] * 3 and heavy[4].tolist() == [False, True, False]
+    assert light[3].tolist() == heavy[3].tolist()
+    assert light[4].tolist() == heavy[4].tolist()
+    np.testing.assert_allclose(light[0], heavy[0], atol=1e-9)
+    np.testing.assert_allclose(light[1], heavy[1] * mass / cases[0][0].mass, rtol=1e-6)
+
+
+# Starts of the paper's robot with one cable guessed taut, from which the one-cable Newton
+# solution leaves two or more slack cables overlong: adding the most overlong one first
+# (the active-set rule) ends at the lowest equilibrium; picking another (e.g. by rho + L
+# instead of rho - L) does not converge to an accepted pose. Found by search over random
+# poses, lengths up to 3 cm longer than their IK lengths and perturbed starts, comparing the
+# refinement with and without the changed rule (docs/mutation.md).
+ADD_ORDER_CASES = [
+    ([0.058733, -0.057785, 0.100664, 0.006152, -0.222855, 0.163865],
+     [0.38081, 0.350961, 0.237806, 0.302203], [True, False, False, False]),
+    ([0.075824, -0.083814, 0.108773, -0.099912, -0.127236, 0.264176],
+     [0.4105, 0.369989, 0.235692, 0.305335], [True, False, False, False]),
+    ([-0.043417, 0.058372, 0.105004, 0.416742, 0.379619, 0.157973],
+     [0.234004, 0.307772, 0.396119, 0.354655], [False, False, True, False]),
+]
+
+
+@pytest.mark.parametrize("start, lengths, guess", ADD_ORDER_CASES)
+def test_active_set_adds_the_most_overlong_cable_first(start, lengths, guess):
+    robot = paper_robot()
+    pose, tension, taut, ok, neutral = refine(robot, start, [lengths], [guess],
+                                              max_shift=1.0, max_shift_deg=180.0)
+    assert ok[0] and not neutral[0]
+    lowest = lowest_equilibrium(robot, lengths, seed=0)
+    assert taut[0].tolist() == lowest.taut.tolist() and taut[0].sum() == 3
+    np.testing.assert_allclose(pose[0], lowest.pose, atol=1e-4)
+    assert residual(robot, pose, [lengths], tension)[0] < 1e-8
