@@ -336,3 +336,44 @@ def test_active_set_adds_the_most_overlong_cable_first(start, lengths, guess):
     assert taut[0].tolist() == lowest.taut.tolist() and taut[0].sum() == 3
     np.testing.assert_allclose(pose[0], lowest.pose, atol=1e-4)
     assert residual(robot, pose, [lengths], tension)[0] < 1e-8
+
+
+def test_iteration_count_and_step_limit_reach_newton():
+    """``iters`` and ``step_limit`` are the caller's: one Newton step from 0.6 deg off, or
+    25 steps of at most 10 um from 0.6 mm off, cannot reach the rest pose; the defaults do."""
+    robot, rest, start, lengths = strict_start(0.6)
+    taut = np.ones_like(lengths, bool)
+    assert refine(robot, start, lengths, taut)[3][0]
+    assert not refine(robot, start, lengths, taut, iters=1)[3][0]
+    robot, rest, start, lengths = strict_start(move_mm=0.6)
+    assert not refine(robot, start, lengths, taut, step_limit=(1e-5, 1e-5))[3][0]
+    pose, _, _, ok, _ = refine(robot, start, lengths, taut, step_limit=(1e-3, 0.1))
+    assert ok[0]
+    np.testing.assert_allclose(pose[0], rest, atol=1e-9)
+
+
+def balanced_on_a_line() -> tuple[Robot, np.ndarray, np.ndarray]:
+    """Cables 1 and 2 hold the EE at attachments 3 cm below its centre of mass, so it is
+    balanced on that line (level, at rest in force and torque) but tips over about it: a
+    saddle of eq. 5. Cable 0, vertical above a third attachment, is 5 cm slack; were it at
+    its length it would block the tipping (this is what makes it a saddle, not a minimum,
+    only while cable 0 stays out of the active set)."""
+    robot = Robot(anchors=[[0.0, 0.05, 1.0], [-0.3, 0.0, 1.0], [0.3, 0.0, 1.0]],
+                  attachments=[[0.0, 0.05, 0.0], [-0.05, 0.0, -0.03], [0.05, 0.0, -0.03]],
+                  mass=0.5, inertia=[0.001, 0.001, 0.002])
+    pose = np.array([0.0, 0.0, 0.5, 0.0, 0.0, 0.0])
+    lengths = robot.ik(pose)
+    lengths[0] += 0.05
+    return robot, pose, lengths
+
+
+def test_a_saddle_beside_a_slack_cable_is_rejected():
+    robot, pose, lengths = balanced_on_a_line()
+    assert residual(robot, pose, [lengths], [0.0, 2.711648, 2.711648])[0] < 1e-5
+    _, tension, taut, ok, neutral = refine(robot, pose, [lengths], [[False, True, True]])
+    assert not ok[0] and not neutral[0] and not taut.any()
+    # Next to a row of the same robot whose active set grows (from cable 1 alone, cable 2
+    # comes out overlong and is added) the verdict is the same.
+    out = refine(robot, np.vstack([pose, pose]), np.vstack([lengths, lengths]),
+                 [[False, True, True], [False, True, False]])
+    assert not out[3][0] and not out[2][0].any()
