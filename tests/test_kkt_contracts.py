@@ -352,7 +352,7 @@ def test_iteration_count_and_step_limit_reach_newton():
     np.testing.assert_allclose(pose[0], rest, atol=1e-9)
 
 
-def balanced_on_a_line() -> tuple[Robot, np.ndarray, np.ndarray]:
+def balanced_on_a_line(mass: float = 0.5) -> tuple[Robot, np.ndarray, np.ndarray]:
     """Cables 1 and 2 hold the EE at attachments 3 cm below its centre of mass, so it is
     balanced on that line (level, at rest in force and torque) but tips over about it: a
     saddle of eq. 5. Cable 0, vertical above a third attachment, is 5 cm slack; were it at
@@ -360,7 +360,7 @@ def balanced_on_a_line() -> tuple[Robot, np.ndarray, np.ndarray]:
     only while cable 0 stays out of the active set)."""
     robot = Robot(anchors=[[0.0, 0.05, 1.0], [-0.3, 0.0, 1.0], [0.3, 0.0, 1.0]],
                   attachments=[[0.0, 0.05, 0.0], [-0.05, 0.0, -0.03], [0.05, 0.0, -0.03]],
-                  mass=0.5, inertia=[0.001, 0.001, 0.002])
+                  mass=mass, inertia=np.array([0.001, 0.001, 0.002]) * mass / 0.5)
     pose = np.array([0.0, 0.0, 0.5, 0.0, 0.0, 0.0])
     lengths = robot.ik(pose)
     lengths[0] += 0.05
@@ -377,3 +377,30 @@ def test_a_saddle_beside_a_slack_cable_is_rejected():
     out = refine(robot, np.vstack([pose, pose]), np.vstack([lengths, lengths]),
                  [[False, True, True], [False, True, False]])
     assert not out[3][0] and not out[2][0].any()
+
+
+@pytest.mark.parametrize("mass", [1e-3, 1e-5])
+def test_a_light_saddle_is_rejected_too(mass):
+    """The same saddle 1 g / 10 mg light: its negative curvature scales with the weight, and
+    so must the tolerance of the second-order test."""
+    robot, pose, lengths = balanced_on_a_line(mass)
+    _, _, taut, ok, neutral = refine(robot, pose, [lengths], [[False, True, True]])
+    assert not ok[0] and not neutral[0] and not taut.any()
+
+
+@pytest.mark.parametrize("start, lengths, taut", ACTIVE_SET_CASES[:1])
+def test_the_active_set_of_a_light_robot_is_that_of_the_heavy_one(start, lengths, taut):
+    """1 mg instead of 0.6 kg: tensions scale with the weight, so the tolerance below which a
+    tension counts as negative (and its cable is dropped) must scale with it too."""
+    heavy = paper_robot()
+    light = Robot(anchors=heavy.anchors, attachments=heavy.attachments, mass=1e-6,
+                  inertia=np.asarray(heavy.inertia) * 1e-6 / heavy.mass)
+    args = (start, [lengths], np.ones((1, 4), bool))
+    ref = refine(heavy, *args, max_shift=1.0, max_shift_deg=180.0)
+    pose, tension, got_taut, ok, neutral = refine(light, *args, max_shift=1.0,
+                                                  max_shift_deg=180.0)
+    assert ok[0] and not neutral[0]
+    assert got_taut[0].tolist() == taut == ref[2][0].tolist()
+    np.testing.assert_allclose(pose[0], ref[0][0], atol=1e-9)
+    np.testing.assert_allclose(tension[0], ref[1][0] * light.mass / heavy.mass, rtol=1e-6,
+                               atol=1e-18)
