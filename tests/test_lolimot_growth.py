@@ -162,3 +162,45 @@ def test_tied_leaf_losses_go_to_the_lower_index_whatever_the_noise():
     assert _order_with_ties({0: 1.0, 3: 5.0 * (1 + 1e-12), 7: 5.0, 2: 0.5}) == [3, 7, 0, 2]
     # A real difference (above the margin) still decides.
     assert _order_with_ties({3: 5.0, 7: 5.0 * (1 + 100 * TIE_RTOL)}) == [7, 3]
+
+
+def test_stop_reasons_no_split_and_rule_at_the_cap():
+    """``stop_reason_``: "no split" when no leaf has an admissible halving; "rule" when the
+    rule is satisfied with the last neuron the cap allows (growth ended by both)."""
+    X, y = problem()
+    stuck = LoLiMoTRegressor(n_neurons=5, min_samples_leaf=len(X)).fit(X, y)
+    assert stuck.stop_reason_ == "no split" and stuck.n_neurons_ == 1
+    from cablefk.learn.selection import StoppingRule
+
+    rule = StoppingRule(window=1, min_rel_gain=0.99)  # satisfied by any two-point curve
+    Xv, yv = problem(seed=5, n=200)
+    at_cap = LoLiMoTRegressor(n_neurons=2).fit(X, y, Xv, yv, stop=rule.done)
+    assert at_cap.n_neurons_ == 2 and at_cap.stop_reason_ == "rule"
+    assert LoLiMoTRegressor(n_neurons=2).fit(X, y, Xv, yv).stop_reason_ == "cap"
+
+
+def test_a_sample_on_the_midpoint_counts_in_the_upper_half():
+    """Grid data: the sample at 0.5 lies on the midpoint of [0, 1] and belongs to the upper
+    half, so with two extra samples up there the halves hold 5 and 8 samples: admissible for
+    min_samples_leaf=5, not for 6 (had the midpoint sample gone down, 6 and 7 would be)."""
+    x = np.r_[np.linspace(0.0, 1.0, 11), 0.75, 0.85]
+    X = np.c_[x, np.zeros_like(x)]
+    y = (x - 0.3) ** 2
+    for leaf, splits in ((5, 2), (6, 1)):
+        model = LoLiMoTRegressor(n_neurons=2, min_samples_leaf=leaf).fit(X, y)
+        assert model.n_neurons_ == splits
+    assert LoLiMoTRegressor(n_neurons=2, min_samples_leaf=6).fit(X, y).stop_reason_ == \
+        "no split"
+
+
+def test_tied_split_errors_keep_the_first_input():
+    """Data symmetric in its two inputs: halving either gives the same error (up to rounding);
+    the first input wins, however the rounding falls."""
+    g = np.linspace(0.0, 1.0, 21)
+    X = np.array([(a, b) for a in g for b in g])
+    y = np.exp(-((X[:, 0] - 0.7) ** 2 + (X[:, 1] - 0.7) ** 2) / 0.05)
+    for noise in (0.0, 1e-13, -1e-13):
+        model = LoLiMoTRegressor(n_neurons=2).fit(X, y + noise * X[:, 1])
+        assert model.splits_.tolist() == [[0, 0]]
+        model = LoLiMoTRegressor(n_neurons=2).fit(X[:, ::-1], y + noise * X[:, 0])
+        assert model.splits_.tolist() == [[0, 0]]
