@@ -345,11 +345,23 @@ def test_iteration_count_and_step_limit_reach_newton():
     taut = np.ones_like(lengths, bool)
     assert refine(robot, start, lengths, taut)[3][0]
     assert not refine(robot, start, lengths, taut, iters=1)[3][0]
+    assert refine(robot, start, lengths, taut, iters=2)[3][0]  # quadratic: two steps do
     robot, rest, start, lengths = strict_start(move_mm=0.6)
     assert not refine(robot, start, lengths, taut, step_limit=(1e-5, 1e-5))[3][0]
     pose, _, _, ok, _ = refine(robot, start, lengths, taut, step_limit=(1e-3, 0.1))
     assert ok[0]
     np.testing.assert_allclose(pose[0], rest, atol=1e-9)
+
+
+def test_a_row_newton_cannot_solve_leaves_the_others_converged():
+    """Lengths halved (no pose has all four cables taut and balanced) do not converge; the
+    good rows beside them must converge as alone (each row's own residual decides)."""
+    robot, rest, start, lengths = strict_start(0.6)
+    pose, _, taut, ok, _ = refine(robot, np.vstack([start, start, start]),
+                                  np.vstack([lengths, 0.5 * lengths, lengths]),
+                                  np.ones((3, 4), bool))
+    assert ok.tolist() == [True, False, True]
+    np.testing.assert_allclose(pose[[0, 2]], [rest, rest], atol=1e-9)
 
 
 def balanced_on_a_line(mass: float = 0.5) -> tuple[Robot, np.ndarray, np.ndarray]:
