@@ -420,15 +420,18 @@ def test_the_active_set_of_a_light_robot_is_that_of_the_heavy_one(start, lengths
 
 def test_step_limit_caps_moves_and_turns_separately_per_row():
     """Damped Newton: ``step_limit=(m, rad)`` caps each row's move by the first and its turn
-    by the second. Of a start 0.6 mm off (row 0) and one 0.6 deg off (row 1), 25 steps of
-    10 um cannot bring back row 0 but row 1 (which barely moves); 25 turns of 1e-5 rad cannot
-    bring back row 1 but row 0 (which barely turns)."""
+    (about all three axes) by the second. Of a start 0.6 mm off (row 0) and two 0.6 deg off
+    (row 1 about y, row 2 about x), 25 steps of 10 um cannot bring back row 0 but the others
+    (which barely move); 25 turns of 1e-5 rad cannot bring back rows 1 and 2 but row 0."""
     robot, rest, moved, lengths = strict_start(move_mm=0.6)
     _, _, turned, _ = strict_start(turn_deg=0.6)
-    starts, L = np.vstack([moved, turned]), np.vstack([lengths, lengths])
-    taut = np.ones((2, 4), bool)
-    assert refine(robot, starts, L, taut, step_limit=(1e-5, 1.0))[3].tolist() == [False, True]
-    assert refine(robot, starts, L, taut, step_limit=(1.0, 1e-5))[3].tolist() == [True, False]
+    tilted = rest + [0.0, 0.0, 0.0, np.radians(0.6), 0.0, 0.0]
+    starts, L = np.vstack([moved, turned, tilted]), np.repeat(lengths, 3, axis=0)
+    taut = np.ones((3, 4), bool)
+    assert refine(robot, starts, L, taut, step_limit=(1e-5, 1.0))[3].tolist() == [
+        False, True, True]
+    assert refine(robot, starts, L, taut, step_limit=(1.0, 1e-5))[3].tolist() == [
+        True, False, False]
     pose, _, _, ok, _ = refine(robot, starts, L, taut, step_limit=(1e-3, 0.1))
-    assert ok.tolist() == [True, True]
-    np.testing.assert_allclose(pose, [rest, rest], atol=1e-9)
+    assert ok.tolist() == [True, True, True]
+    np.testing.assert_allclose(pose, [rest, rest, rest], atol=1e-9)
