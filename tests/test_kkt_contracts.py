@@ -432,6 +432,9 @@ def test_step_limit_caps_moves_and_turns_separately_per_row():
         False, True, True]
     assert refine(robot, starts, L, taut, step_limit=(1.0, 1e-5))[3].tolist() == [
         True, False, False]
-    pose, _, _, ok, _ = refine(robot, starts, L, taut, step_limit=(1e-3, 0.1))
-    assert ok.tolist() == [True, True, True]
-    np.testing.assert_allclose(pose, [rest, rest, rest], atol=1e-9)
+    # Undamped, and row 0 damped for its first three steps: ten iterations are plenty (a
+    # step is shortened only where it exceeds the cap, never elsewhere).
+    for limit in ((1e-3, 0.1), (2e-4, 1.0)):
+        pose, _, _, ok, _ = refine(robot, starts, L, taut, step_limit=limit, iters=10)
+        assert ok.tolist() == [True, True, True]
+        np.testing.assert_allclose(pose, [rest, rest, rest], atol=1e-9)
