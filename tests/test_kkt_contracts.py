@@ -12,6 +12,7 @@ import pytest
 
 from cablefk.model.robot import Robot
 from cablefk.physics.kkt import refine, residual, swing_frequencies
+from cablefk.physics.statics import lowest_equilibrium
 
 from .conftest import paper_robot
 
@@ -255,3 +256,185 @@ def test_a_start_without_taut_cables_is_not_refined_and_not_ok():
     pose, tension, taut, ok, neutral = refine(robot, start, lengths, np.zeros((1, 4), bool))
     assert not ok[0] and not neutral[0] and not taut.any() and np.all(tension == 0)
     np.testing.assert_allclose(pose[0], start, atol=1e-12)
+
+
+def _paper_rest(taut_idx, mass=None):
+    """Rest pose of the paper's robot hanging from the cables ``taut_idx`` (the others 1 m
+    longer, slack), from eq. 5; the robot itself (its mass optionally replaced)."""
+    robot = paper_robot()
+    lengths = robot.ik([0.0, 0.0, 0.1, 0.0, 0.0, 0.0])
+    lengths[[i for i in range(4) if i not in taut_idx]] += 1.0
+    eq = lowest_equilibrium(robot, lengths, starts=8, seed=0)
+    if mass is not None:
+        robot = Robot(anchors=robot.anchors, attachments=robot.attachments, mass=mass,
+                      inertia=np.asarray(robot.inertia) * mass / robot.mass)
+    return robot, eq.pose, lengths, eq.taut
+
+
+def test_neutral_and_strict_minima_of_one_rank_in_one_batch_are_judged_apart():
+    """Two taut cables each. On the diagonal pair (0, 2) the attachment line passes through
+    the centre of mass: the EE turns about it without changing height (neutral). On the
+    adjacent pair (0, 1) it hangs 1 cm below that line, a pendulum (strict). The strictness
+    of a row must not depend on the other rows of the batch with the same rank."""
+    robot, diag, l_diag, t_diag = _paper_rest([0, 2])
+    _, adj, l_adj, t_adj = _paper_rest([0, 1])
+    assert t_diag.tolist() == [True, False, True, False]
+    assert t_adj.tolist() == [True, True, False, False]
+    alone = [refine(robot, p[None], lv[None], t[None])[4][0]
+             for p, lv, t in ((diag, l_diag, t_diag), (adj, l_adj, t_adj))]
+    assert alone == [True, False]
+    pose, tension, taut, ok, neutral = refine(robot, np.array([diag, adj, diag]),
+                                              np.array([l_diag, l_adj, l_diag]),
+                                              np.array([t_diag, t_adj, t_diag]))
+    assert ok.tolist() == [True, True, True]
+    assert neutral.tolist() == [True, False, True]
+    assert taut.tolist() == [t_diag.tolist(), t_adj.tolist(), t_diag.tolist()]
+
+
+@pytest.mark.parametrize("mass", [1e-5, 1e-7])
+def test_the_neutral_flag_does_not_depend_on_the_unit_of_mass(mass):
+    """The same geometry 10 mg / 0.1 mg light: every eigenvalue of the reduced Hessian scales
+    with the weight, so the second-order verdicts must stay those of the 0.6 kg robot (all
+    four taut: strict; two diagonal cables: neutral; two adjacent: strict)."""
+    cases = [_paper_rest(idx) for idx in ([0, 1, 2, 3], [0, 2], [0, 1])]
+    poses = np.array([c[1] for c in cases])
+    lengths = np.array([c[2] for c in cases])
+    taut = np.array([c[3] for c in cases])
+    heavy = refine(cases[0][0], poses, lengths, taut)
+    light_robot = _paper_rest([0, 1, 2, 3], mass)[0]
+    light = refine(light_robot, poses, lengths, taut)
+    assert heavy[3].tolist() == [True] * 3 and heavy[4].tolist() == [False, True, False]
+    assert light[3].tolist() == heavy[3].tolist()
+    assert light[4].tolist() == heavy[4].tolist()
+    np.testing.assert_allclose(light[0], heavy[0], atol=1e-9)
+    np.testing.assert_allclose(light[1], heavy[1] * mass / cases[0][0].mass, rtol=1e-6)
+
+
+# Starts of the paper's robot with one cable guessed taut, from which the one-cable Newton
+# solution leaves two or more slack cables overlong: adding the most overlong one first
+# (the active-set rule) ends at the lowest equilibrium; picking another (e.g. by rho + L
+# instead of rho - L) does not converge to an accepted pose. Found by search over random
+# poses, lengths up to 3 cm longer than their IK lengths and perturbed starts, comparing the
+# refinement with and without the changed rule (docs/mutation.md).
+ADD_ORDER_CASES = [
+    ([0.058733, -0.057785, 0.100664, 0.006152, -0.222855, 0.163865],
+     [0.38081, 0.350961, 0.237806, 0.302203], [True, False, False, False]),
+    ([0.075824, -0.083814, 0.108773, -0.099912, -0.127236, 0.264176],
+     [0.4105, 0.369989, 0.235692, 0.305335], [True, False, False, False]),
+    ([-0.043417, 0.058372, 0.105004, 0.416742, 0.379619, 0.157973],
+     [0.234004, 0.307772, 0.396119, 0.354655], [False, False, True, False]),
+]
+
+
+@pytest.mark.parametrize("start, lengths, guess", ADD_ORDER_CASES)
+def test_active_set_adds_the_most_overlong_cable_first(start, lengths, guess):
+    robot = paper_robot()
+    pose, tension, taut, ok, neutral = refine(robot, start, [lengths], [guess],
+                                              max_shift=1.0, max_shift_deg=180.0)
+    assert ok[0] and not neutral[0]
+    lowest = lowest_equilibrium(robot, lengths, seed=0)
+    assert taut[0].tolist() == lowest.taut.tolist() and taut[0].sum() == 3
+    np.testing.assert_allclose(pose[0], lowest.pose, atol=1e-4)
+    assert residual(robot, pose, [lengths], tension)[0] < 1e-8
+
+
+def test_iteration_count_and_step_limit_reach_newton():
+    """``iters`` and ``step_limit`` are the caller's: one Newton step from 0.6 deg off, or
+    25 steps of at most 10 um from 0.6 mm off, cannot reach the rest pose; the defaults do."""
+    robot, rest, start, lengths = strict_start(0.6)
+    taut = np.ones_like(lengths, bool)
+    assert refine(robot, start, lengths, taut)[3][0]
+    assert not refine(robot, start, lengths, taut, iters=1)[3][0]
+    assert refine(robot, start, lengths, taut, iters=2)[3][0]  # quadratic: two steps do
+    robot, rest, start, lengths = strict_start(move_mm=0.6)
+    assert not refine(robot, start, lengths, taut, step_limit=(1e-5, 1e-5))[3][0]
+    pose, _, _, ok, _ = refine(robot, start, lengths, taut, step_limit=(1e-3, 0.1))
+    assert ok[0]
+    np.testing.assert_allclose(pose[0], rest, atol=1e-9)
+
+
+def test_a_row_newton_cannot_solve_leaves_the_others_converged():
+    """Lengths halved (no pose has all four cables taut and balanced) do not converge; the
+    good rows beside them must converge as alone (each row's own residual decides)."""
+    robot, rest, start, lengths = strict_start(0.6)
+    pose, _, taut, ok, _ = refine(robot, np.vstack([start, start, start]),
+                                  np.vstack([lengths, 0.5 * lengths, lengths]),
+                                  np.ones((3, 4), bool))
+    assert ok.tolist() == [True, False, True]
+    np.testing.assert_allclose(pose[[0, 2]], [rest, rest], atol=1e-9)
+
+
+def balanced_on_a_line(mass: float = 0.5) -> tuple[Robot, np.ndarray, np.ndarray]:
+    """Cables 1 and 2 hold the EE at attachments 3 cm below its centre of mass, so it is
+    balanced on that line (level, at rest in force and torque) but tips over about it: a
+    saddle of eq. 5. Cable 0, vertical above a third attachment, is 5 cm slack; were it at
+    its length it would block the tipping (this is what makes it a saddle, not a minimum,
+    only while cable 0 stays out of the active set)."""
+    robot = Robot(anchors=[[0.0, 0.05, 1.0], [-0.3, 0.0, 1.0], [0.3, 0.0, 1.0]],
+                  attachments=[[0.0, 0.05, 0.0], [-0.05, 0.0, -0.03], [0.05, 0.0, -0.03]],
+                  mass=mass, inertia=np.array([0.001, 0.001, 0.002]) * mass / 0.5)
+    pose = np.array([0.0, 0.0, 0.5, 0.0, 0.0, 0.0])
+    lengths = robot.ik(pose)
+    lengths[0] += 0.05
+    return robot, pose, lengths
+
+
+def test_a_saddle_beside_a_slack_cable_is_rejected():
+    robot, pose, lengths = balanced_on_a_line()
+    assert residual(robot, pose, [lengths], [0.0, 2.711648, 2.711648])[0] < 1e-5
+    _, tension, taut, ok, neutral = refine(robot, pose, [lengths], [[False, True, True]])
+    assert not ok[0] and not neutral[0] and not taut.any()
+    # Next to a row of the same robot whose active set grows (from cable 1 alone, cable 2
+    # comes out overlong and is added) the verdict is the same.
+    out = refine(robot, np.vstack([pose, pose]), np.vstack([lengths, lengths]),
+                 [[False, True, True], [False, True, False]])
+    assert not out[3][0] and not out[2][0].any()
+
+
+@pytest.mark.parametrize("mass", [1e-3, 1e-5])
+def test_a_light_saddle_is_rejected_too(mass):
+    """The same saddle 1 g / 10 mg light: its negative curvature scales with the weight, and
+    so must the tolerance of the second-order test."""
+    robot, pose, lengths = balanced_on_a_line(mass)
+    _, _, taut, ok, neutral = refine(robot, pose, [lengths], [[False, True, True]])
+    assert not ok[0] and not neutral[0] and not taut.any()
+
+
+@pytest.mark.parametrize("start, lengths, taut", ACTIVE_SET_CASES[:1])
+def test_the_active_set_of_a_light_robot_is_that_of_the_heavy_one(start, lengths, taut):
+    """1 mg instead of 0.6 kg: tensions scale with the weight, so the tolerance below which a
+    tension counts as negative (and its cable is dropped) must scale with it too."""
+    heavy = paper_robot()
+    light = Robot(anchors=heavy.anchors, attachments=heavy.attachments, mass=1e-6,
+                  inertia=np.asarray(heavy.inertia) * 1e-6 / heavy.mass)
+    args = (start, [lengths], np.ones((1, 4), bool))
+    ref = refine(heavy, *args, max_shift=1.0, max_shift_deg=180.0)
+    pose, tension, got_taut, ok, neutral = refine(light, *args, max_shift=1.0,
+                                                  max_shift_deg=180.0)
+    assert ok[0] and not neutral[0]
+    assert got_taut[0].tolist() == taut == ref[2][0].tolist()
+    np.testing.assert_allclose(pose[0], ref[0][0], atol=1e-9)
+    np.testing.assert_allclose(tension[0], ref[1][0] * light.mass / heavy.mass, rtol=1e-6,
+                               atol=1e-18)
+
+
+def test_step_limit_caps_moves_and_turns_separately_per_row():
+    """Damped Newton: ``step_limit=(m, rad)`` caps each row's move by the first and its turn
+    (about all three axes) by the second. Of a start 0.6 mm off (row 0) and two 0.6 deg off
+    (row 1 about y, row 2 about x), 25 steps of 10 um cannot bring back row 0 but the others
+    (which barely move); 25 turns of 1e-5 rad cannot bring back rows 1 and 2 but row 0."""
+    robot, rest, moved, lengths = strict_start(move_mm=0.6)
+    _, _, turned, _ = strict_start(turn_deg=0.6)
+    tilted = rest + [0.0, 0.0, 0.0, np.radians(0.6), 0.0, 0.0]
+    starts, L = np.vstack([moved, turned, tilted]), np.repeat(lengths, 3, axis=0)
+    taut = np.ones((3, 4), bool)
+    assert refine(robot, starts, L, taut, step_limit=(1e-5, 1.0))[3].tolist() == [
+        False, True, True]
+    assert refine(robot, starts, L, taut, step_limit=(1.0, 1e-5))[3].tolist() == [
+        True, False, False]
+    # Undamped, and row 0 damped for its first three steps: ten iterations are plenty (a
+    # step is shortened only where it exceeds the cap, never elsewhere).
+    for limit in ((1e-3, 0.1), (2e-4, 1.0)):
+        pose, _, _, ok, _ = refine(robot, starts, L, taut, step_limit=limit, iters=10)
+        assert ok.tolist() == [True, True, True]
+        np.testing.assert_allclose(pose, [rest, rest, rest], atol=1e-9)
