@@ -224,6 +224,15 @@ def counts(workdir: Path) -> dict[tuple[str, str, int], float]:
     return found
 
 
+#: Outputs that a 1e-12 perturbation of an input must not change by a single byte.
+BYTE_STABLE_UNDER_NOISE = [
+    f"reports/{t}.{ext}" for t in ("fk_exact", "uniqueness", "validation_equilibrium",
+                                   "baselines", "offmanifold", "nn_errors", "dataset_summary")
+    for ext in ("csv", "md")] + [
+    "figures/ext_fk_exact.png", "figures/fig05_workspace_intersection.png",
+    "figures/ext_learning_curves.png"]
+
+
 @pytest.mark.slow
 def test_a_1e12_perturbation_reproduces_and_changes_no_count(smoke_run, tmp_path):
     """One anchor coordinate moved by 1e-12 m, far below any physical tolerance: every table
@@ -242,3 +251,10 @@ def test_a_1e12_perturbation_reproduces_and_changes_no_count(smoke_run, tmp_path
     assert not any(r.failed for r in results), verify.report(results)
     before, after = counts(smoke_run), counts(workdir)
     assert {k: v for k, v in before.items() if after.get(k) != v} == {}
+    # Outputs of solvers whose noise is far below their written resolution, and whose counts
+    # have margins (issue 13): not a byte changes. The simulated trajectories (tracking,
+    # ee_size, emulated and their figures) amplify a 1e-12 m change to 1e-7 m over a run and
+    # are compared within tolerance only (README, "Did my rebuild reproduce?").
+    changed = [name for name in BYTE_STABLE_UNDER_NOISE
+               if (smoke_run / name).read_bytes() != (workdir / name).read_bytes()]
+    assert changed == []

@@ -96,30 +96,95 @@ def stable_float(value: float, resolution: float | None = None) -> float:
     return value if value != 0 else 0.0
 
 
-def _resolution(unit: Any) -> float | None:
-    return UNIT_RESOLUTION.get(str(unit).lower()) if isinstance(unit, str) else None
+#: Per table (by file name), resolutions coarser than :data:`UNIT_RESOLUTION` for quantities
+#: whose solver is noisier than the unit's step: each value is written at a step well above
+#: the noise of the solver that produced it (so noise that differs between CPUs flips a written
+#: digit rarely: with noise ``e`` and step ``r``, in about ``e / r`` of the values), and well
+#: below the physical goal the table is judged against. A key is a column name, or a unit:
+#: then it applies to the columns whose name states the unit, to the rows whose ``unit``
+#: column states it, and to the rows whose key (the first column, ``id``) ends in it. The
+#: tolerance ``make verify`` allows for such a quantity (workflow/data/tolerances.yaml,
+#: ``files.<table>``) is at least two steps (tests/test_verify.py checks it): a noise-driven
+#: flip at a rounding boundary moves the written value by one step. This is the ONE place the
+#: resolution of a quantity is decided; reports/assumptions.md (entry
+#: ``written_resolution``) gives the reasons.
+TABLE_RESOLUTION: dict[str, dict[str, float]] = {
+    # The eq. 5 multi-start reference (SLSQP, ftol 1e-12 on the height) differs between CPUs
+    # by about 1e-5 mm in position and up to 1e-3 deg in angle (measured: an AMD EPYC against
+    # an Intel Xeon). The exact answer's errors are that noise: written in 1 um and 0.01 deg steps
+    # (the exact FK's own goal is 1 um). The learned estimate's errors (0.3 to 60 mm, 1 to 60
+    # deg) carry the same noise: written in 10 um and 0.1 deg steps.
+    "fk_exact.csv": {"mm": 1e-3, "deg": 1e-2,
+                     "learned_position_mm_median": 1e-2, "learned_position_mm_p99": 1e-2,
+                     "learned_position_mm_max": 1e-2, "learned_angle_deg_median": 1e-1,
+                     "learned_angle_deg_p99": 1e-1, "learned_angle_deg_max": 1e-1},
+    # The SOCP (cvxpy + Clarabel) is accurate to about 1e-6 m: its distance to the simulator's
+    # rest position moved by 2.4 um at the maximum between CPUs, its tensions by 1e-5 N.
+    # Written in 10 um (goal 50 um) and 1 mN (goal 1 % of the weight, 59 mN) steps, the
+    # largest tension error in 0.01 % of the weight.
+    "validation_equilibrium.csv": {"mm": 1e-2, "n": 1e-3,
+                                   "tension_max_pct_of_weight": 1e-2},
+    # The eq. 5 row: SLSQP against the simulator, errors at solver noise (1e-6 mm, 1e-4 deg,
+    # moving by 1 % between CPUs); the learned rows' errors are 0.1 to 10 mm / deg.
+    "baselines.csv": {"mm": 1e-4, "deg": 1e-3, "rel": 1e-4},
+    # Learned models against settled MuJoCo poses, whose settling noise between CPUs is about
+    # 1e-6 deg (7th digit of a 6 deg error).
+    "offmanifold.csv": {"mm": 1e-4, "deg": 1e-3},
+    # Distances of simulated rest poses (settling noise 1e-7 mm) and height gaps of eq. 5
+    # minima (SLSQP, 1e-8 mm): written in 1 um steps (minima are distinct above 0.1 mm, a
+    # release is at a minimum within 0.5 mm). A gap below the height tolerance is a tie, 0.
+    "uniqueness.csv": {"mm": 1e-3},
+}
 
 
-def stable_frame(df: pd.DataFrame) -> pd.DataFrame:
-    """A copy of ``df`` with every float column rounded by :func:`stable_float` at its unit."""
+def _resolution(unit: Any, table: dict[str, float] | None = None) -> float | None:
+    if not isinstance(unit, str):
+        return None
+    unit = unit.lower()
+    if table and unit in table:
+        return table[unit]
+    return UNIT_RESOLUTION.get(unit)
+
+
+def table_resolution(name: str | Path | None) -> dict[str, float]:
+    """The :data:`TABLE_RESOLUTION` entry of a table file (by its name; empty if none)."""
+    return dict(TABLE_RESOLUTION.get(Path(name).name, {})) if name else {}
+
+
+def stable_frame(df: pd.DataFrame, table: str | Path | None = None) -> pd.DataFrame:
+    """A copy of ``df`` with every float column rounded by :func:`stable_float` at its
+    resolution: the column's own (``table``'s :data:`TABLE_RESOLUTION` entry), else the
+    resolution of the unit its name states, else of the row's unit (``unit`` column, or for a
+    table with an entry, the unit its row key ends in)."""
+    special = table_resolution(table)
     out = df.copy()
-    units = df["unit"] if "unit" in df.columns else pd.Series([None] * len(df), index=df.index)
+    if "unit" in df.columns:
+        units = df["unit"]
+    elif special and len(df.columns) and not pd.api.types.is_numeric_dtype(df[df.columns[0]]):
+        units = pd.Series([column_unit(str(k), UNIT_RESOLUTION) for k in df[df.columns[0]]],
+                          index=df.index)
+    else:
+        units = pd.Series([None] * len(df), index=df.index)
     for col in df.columns:
         if not pd.api.types.is_float_dtype(df[col]):
             continue
-        named = _resolution(column_unit(col, UNIT_RESOLUTION))
-        out[col] = [stable_float(v, named if named is not None else _resolution(u))
+        if col in special:
+            out[col] = [stable_float(v, special[col]) for v in df[col]]
+            continue
+        named = _resolution(column_unit(col, UNIT_RESOLUTION), special)
+        out[col] = [stable_float(v, named if named is not None else _resolution(u, special))
                     for v, u in zip(df[col], units, strict=True)]
     return out
 
 
-def markdown_table(df: pd.DataFrame, floatfmt: str = ".4g") -> str:
+def markdown_table(df: pd.DataFrame, floatfmt: str = ".4g",
+                   table: str | Path | None = None) -> str:
     """A GitHub Markdown table of ``df`` (no index), numbers formatted with ``floatfmt``.
 
-    Floats are first rounded as in the CSV (:func:`stable_frame`), so both twins show the
-    same number.
+    Floats are first rounded as in the CSV (:func:`stable_frame`, ``table``: the CSV's name),
+    so both twins show the same number.
     """
-    df = stable_frame(df)
+    df = stable_frame(df, table)
 
     def fmt(value: Any) -> str:
         if isinstance(value, float):
@@ -145,7 +210,7 @@ def write_table(df: pd.DataFrame, csv_path: str | Path, title: str = "", notes: 
     csv_path = Path(csv_path)
     md_path = Path(md_path) if md_path is not None else csv_path.with_suffix(".md")
     write_csv(df, csv_path)
-    parts = [f"# {title}\n" if title else "", markdown_table(df, floatfmt)]
+    parts = [f"# {title}\n" if title else "", markdown_table(df, floatfmt, csv_path.name)]
     if notes:
         parts.append("\n" + textwrap.dedent(notes).strip() + "\n")
     write_text("\n".join(p for p in parts if p), md_path)
@@ -153,9 +218,10 @@ def write_table(df: pd.DataFrame, csv_path: str | Path, title: str = "", notes: 
 
 def write_csv(df: pd.DataFrame, path: str | Path) -> None:
     """Write ``df`` as CSV (no index) atomically, floats at a stated precision
-    (:func:`stable_frame`), so a rebuild elsewhere writes the same bytes."""
+    (:func:`stable_frame`, with the resolutions :data:`TABLE_RESOLUTION` gives the file's
+    name), so a rebuild elsewhere writes the same bytes."""
     with atomic_path(path) as tmp:
-        stable_frame(df).to_csv(tmp, index=False, lineterminator="\n")
+        stable_frame(df, Path(path).name).to_csv(tmp, index=False, lineterminator="\n")
 
 
 def write_text(text: str, path: str | Path) -> None:

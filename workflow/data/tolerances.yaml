@@ -15,6 +15,12 @@
 # finer than these tolerances (tests/test_verify.py checks it), so rounding at writing never
 # uses a tolerance up; the tolerances in turn are far below anything the reports claim (the
 # finest physical tolerance of the study is the dataset validation's 0.05 mm).
+# Exception: a quantity whose solver is noisier than its unit's step is written at a coarser
+# resolution of its own (cablefk.files.TABLE_RESOLUTION, per table; the reasons there and in
+# reports/assumptions.md, written_resolution), above the solver's noise so that noise rarely
+# flips a written digit; its tolerance below (files.<table>.units / columns / rows) is at least
+# two of those steps (tests/test_verify.py checks it): a flip at a rounding boundary moves the
+# written value by one step.
 
 # Any number without a more specific tolerance: relative 1e-5 (floating-point order on another
 # CPU moves the last of 16 digits, iterative solvers stopping one iteration apart the 10th).
@@ -52,6 +58,7 @@ timing:
     - "reports/provenance.json"
     - "reports/full_rebuild.json"
     - "reports/report.html"
+    - "figures/performance*"       # figures of timings (the learning curves' fit times)
     - "results/performance*"      # intermediate timing records (the smoke tests' comparisons)
     - "results/benchmarks/*"
   # Timing columns that still sit in a non-timing table (the baselines' train_s / query_us
@@ -78,19 +85,45 @@ compare_text:
   - "reports/assumptions.md"
 
 # Per file (glob): `key` columns match rows between the two tables (default: the first column
-# when its values are unique, else the row position); `rows` (regex on the key) and `columns`
-# give tolerances for this file only.
+# when its values are unique, else the row position); `rows` (regex on the key), `columns`
+# and `units` (a unit read as for units: above) give tolerances for this file only.
 files:
   reports/nn_errors.csv:
     key: [selection, output, split]
   reports/offmanifold.csv:
     key: [selection, inputs, output]
+    # Written at 1e-4 mm and 1e-3 deg (settled MuJoCo poses: noise 1e-6 deg between CPUs).
+    units:
+      mm: {rtol: 1.0e-5, atol: 2.0e-4}
+      deg: {rtol: 1.0e-5, atol: 2.0e-3}
+  reports/baselines.csv:
+    # Written at 1e-4 mm, 1e-3 deg, 1e-4 of the reference (the eq. 5 row is SLSQP noise).
+    units:
+      mm: {rtol: 1.0e-5, atol: 2.0e-4}
+      deg: {rtol: 1.0e-5, atol: 2.0e-3}
+      rel: {rtol: 1.0e-5, atol: 2.0e-4}
+  reports/fk_exact.csv:
+    key: [domain]
+    # Written at 1 um / 0.01 deg (exact answer), 10 um / 0.1 deg (learned estimate): the eq. 5
+    # SLSQP reference differs between CPUs by 1e-5 mm and up to 1e-3 deg.
+    units:
+      mm: {rtol: 1.0e-5, atol: 2.0e-3}
+      deg: {rtol: 1.0e-5, atol: 2.0e-2}
+    columns:
+      learned_position_mm_median: {rtol: 1.0e-5, atol: 2.0e-2}
+      learned_position_mm_p99: {rtol: 1.0e-5, atol: 2.0e-2}
+      learned_position_mm_max: {rtol: 1.0e-5, atol: 2.0e-2}
+      learned_angle_deg_median: {rtol: 1.0e-5, atol: 0.2}
+      learned_angle_deg_p99: {rtol: 1.0e-5, atol: 0.2}
+      learned_angle_deg_max: {rtol: 1.0e-5, atol: 0.2}
   reports/emulated_experiment.csv:
     key: [plant, case]
   reports/uniqueness.csv:
     key: [id]
+    units:
+      mm: {rtol: 1.0e-5, atol: 2.0e-3}     # written in 1 um steps (cablefk.files.TABLE_RESOLUTION)
     rows:
-      '_mm$': {rtol: 1.0e-5, atol: 1.0e-4}   # distances and gaps, mm
+      '_mm$': {rtol: 1.0e-5, atol: 2.0e-3}   # distances and gaps, mm, written in 1 um steps
       '_pct$': {rtol: 1.0e-5, atol: 1.0e-4}  # shares, %
       '.': exact                             # every other row is a count
     columns:
@@ -106,17 +139,13 @@ files:
     # Measured across CPUs (this pipeline's outputs rebuilt on an AMD EPYC and on an Intel
     # Xeon machine, same lock): the SOCP-vs-simulator distances are set by the interior-point
     # accuracy (Clarabel's horizontal accuracy ~ sqrt(gap), about 1e-6 m) and moved by 2.4 um
-    # at the maximum; the taut-set agreement counts cables within statics.taut_tol_m (1 um) of
-    # their length, a threshold inside that noise, and moved by 0.05 percentage points (the
-    # disputed cables carry at most 8e-5 N). Tolerances well above that noise, still far
-    # below the goals (0.05 mm, 1 % of the weight).
+    # at the maximum, tensions by 1e-5 N. Written in 10 um and 1 mN steps
+    # (cablefk.files.TABLE_RESOLUTION); tolerances two steps, still below the goals (0.05 mm,
+    # 1 % of the weight). The taut-set agreement is a count: a cable is disputed only where the
+    # method that calls it slack meets a tension above cablefk.report.validation.DISPUTE_N
+    # (1 mN) from the other, far above the SOCP's noise, so it no longer flips.
+    units:
+      mm: {rtol: 0.0, atol: 2.0e-2}     # 20 um (goal 50 um)
+      n: {rtol: 0.0, atol: 2.0e-3}      # 2 mN (goal 1 % of 5.9 N)
     columns:
-      position_max_mm: {rtol: 0.0, atol: 5.0e-3}     # 5 um (goal 50 um)
-      position_p99_mm: {rtol: 0.0, atol: 5.0e-3}
-      position_median_mm: {rtol: 0.0, atol: 5.0e-3}
-      tension_max_n: {rtol: 0.0, atol: 1.0e-3}       # 1 mN (goal 1 % of 5.9 N)
-      tension_p99_n: {rtol: 0.0, atol: 1.0e-3}
-      tension_median_n: {rtol: 0.0, atol: 1.0e-3}
-      'tension_max_pct_of_weight': {rtol: 0.0, atol: 1.0e-2}  # 0.01 % of the weight (goal 1 %)
-      'taut_set_agrees_pct': {rtol: 0.0, atol: 0.5}           # 0.5 percentage points
-      'disputed_cable_tension_max_n': {rtol: 0.0, atol: 1.0e-3}
+      'tension_max_pct_of_weight': {rtol: 0.0, atol: 2.0e-2}  # 0.02 % of the weight (goal 1 %)

@@ -172,6 +172,7 @@ rule learning_curves:
         timing_csv="reports/performance_learning_curves.csv",
         timing_md="reports/performance_learning_curves.md",
         figure=report("figures/ext_learning_curves.png", caption="../report/learning_curves.rst", category="LoLiMoT"),
+        timing_figure=report("figures/performance_learning_curves.png", caption="../report/learning_curves.rst", category="Performance"),
     params:
         robot=config["robot"],
         lolimot=config["lolimot"],
@@ -290,6 +291,7 @@ ALL_TARGETS += [
     "reports/performance_learning_curves.csv",
     "reports/performance_learning_curves.md",
     "figures/ext_learning_curves.png",
+    "figures/performance_learning_curves.png",
     "reports/offmanifold.csv",
     "reports/offmanifold.md",
     "reports/performance_lolimot.csv",

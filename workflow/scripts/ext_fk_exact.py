@@ -3,10 +3,16 @@
 import numpy as np
 import pandas as pd
 
-from cablefk.files import rule_log
+from cablefk.files import TABLE_RESOLUTION, rule_log
 from cablefk.report import plots
 
-FLOOR_MM = 1e-9  # errors below this are drawn at it (log scale), mm
+# Errors are drawn at the resolution reports/fk_exact.csv writes them at (the eq. 5 reference
+# differs between CPUs by about 1e-5 mm, so finer digits are its noise and would move the
+# boxes): the learned estimate's in 10 um steps, the exact answer's in 1 um steps, and an
+# error below 1 um (every exact answer that agrees with the reference) at the 1 um floor.
+STEP_MM = {"learned_position_mm": TABLE_RESOLUTION["fk_exact.csv"]["learned_position_mm_max"],
+           "exact_position_mm": TABLE_RESOLUTION["fk_exact.csv"]["mm"]}
+FLOOR_MM = TABLE_RESOLUTION["fk_exact.csv"]["mm"]  # log scale: nothing is drawn below, mm
 
 
 def main(sm) -> None:
@@ -19,7 +25,9 @@ def main(sm) -> None:
         solved = part["status"].isin(["exact", "neutral"])
         for shift, column, colour, rows in ((-0.17, "learned_position_mm", "0.55", part),
                                             (0.17, "exact_position_mm", "C0", part[solved])):
-            values = np.maximum(rows[column].to_numpy(dtype=float), FLOOR_MM)
+            step = STEP_MM[column]
+            values = np.maximum(np.round(rows[column].to_numpy(dtype=float) / step) * step,
+                                FLOOR_MM)
             if values.size:
                 ax.boxplot(values, positions=[k + shift], widths=0.28, showfliers=True,
                            patch_artist=True, boxprops={"facecolor": colour, "alpha": 0.6},
@@ -27,7 +35,8 @@ def main(sm) -> None:
     ax.set_yscale("log")
     ax.set_xticks(range(len(domains)), domains, rotation=15)
     ax.set_ylabel("position error vs eq. 5 multi-start (mm)")
-    ax.axhline(1e-3, color="C3", lw=0.8, ls="--", label="1 um")
+    ax.axhline(1e-3, color="C3", lw=0.8, ls="--",
+               label="1 um (errors below, at the reference's noise, drawn at it)")
     ax.plot([], [], "s", color="0.55", label="learned estimate (FKModel.predict)")
     ax.plot([], [], "s", color="C0", label="exact FK (FKModel.solve)")
     ax.legend(loc="upper left", fontsize=7)

@@ -23,6 +23,9 @@ def main(sm) -> None:
     points = statics.lowest_points(robot, lengths, pose, params)
     gap_um = 1e6 * np.linalg.norm(points["socp"] - points["mujoco"])
     bound_mm = 1e3 * (points["mujoco"][2] - points["shells"][2])
+    # The SOCP is accurate to about 1 um (and differs by that between CPUs): the distance is
+    # printed in 10 um steps, below 10 um as agreement.
+    agree = "agree within 10 um" if gap_um < 10 else f"{10 * round(gap_um / 10):.0f} um apart"
     fig = plots.plt.figure(figsize=(11, 4.8))
     shell_figures.draw_intersection_3d(fig.add_subplot(1, 2, 1, projection="3d"), robot,
                                        lengths, pose, points, int(cfg["grid_points"]))
@@ -32,8 +35,7 @@ def main(sm) -> None:
                  f"Fig. 5 (reproduced): workspace for lengths "
                  f"{np.round(1e3 * lengths, 1).tolist()} mm (dataset sample "
                  f"{dataset.sample_ids(frame)[row]})\nlowest point: SOCP vs MuJoCo "
-                 # below 1 um the distance is solver noise, not a number worth printing
-                 f"{'agree within 1 um' if gap_um < 1 else f'{gap_um:.0f} um apart'}; "
+                 f"{agree}; "
                  f"the outer shells' lowest point (projected onto the "
                  f"slice) lies {bound_mm:.2f} mm below the rest COM", fontsize=8)
 

@@ -36,7 +36,7 @@ def main(sm) -> None:
     for k, (name, *_) in enumerate(DOMAINS):
         L = domain_lengths(robot, commanded[rng.choice(len(commanded), count, replace=False)],
                            name, rng)
-        ref, ref_status, ref_s = exact_fk.reference_equilibria(
+        ref, ref_status, ref_s, ref_unique = exact_fk.reference_equilibria(
             robot, L, params, roots[k], workers=int(sm.threads))
         eq5_s.append(ref_s[ref_status != "infeasible"])
         seconds = []
@@ -46,7 +46,7 @@ def main(sm) -> None:
             seconds.append(time.perf_counter() - t0)
         sol = model.solve(L)
         parts.append(exact_fk.case_frame(name, ref, ref_status, sol.estimate, sol.pose,
-                                         sol.status, seconds))
+                                         sol.status, seconds, ref_unique))
         all_L.append(L)
     cases = pd.concat(parts, ignore_index=True)
     batch = np.vstack(all_L)[np.arange(BATCH_ROWS) % (count * len(DOMAINS))]
@@ -58,6 +58,12 @@ def main(sm) -> None:
                                     exact.BACKEND, threads)
     table = pd.DataFrame([exact_fk.domain_row(g) for _, g in cases.groupby("domain", sort=False)]
                          + [exact_fk.overall_row(cases)])
+    # The per-domain one-query time is a timing: it goes to the performance table, so that
+    # reports/fk_exact.csv holds no timing and is byte-stable between machines.
+    per_domain = [{"method": f"exact FK (FKModel.solve), domain {d}", "backend": exact.BACKEND,
+                   "single_query_us": us} for d, us in zip(table["domain"], table["median_us"],
+                                                           strict=True)]
+    table = table.drop(columns="median_us")
     # Wall times stay out of results/: two runs of one config give the same bytes there.
     write_parquet(cases.drop(columns="seconds"), sm.output.cases)
     notes = f"""
@@ -70,14 +76,25 @@ def main(sm) -> None:
     reference, in % of the cases the reference solved; `wrong_over_0p1mm`: answers marked exact or
     neutral more than 0.1 mm from the reference (or where it found none). Errors over the
     cases the reference solved (exact errors over the answered ones; a neutral answer's angles
-    are not compared). `median_us`: one-query solve, median, backend `{exact.BACKEND}`.
+    are not compared). Angles are compared only where the orientation is unique
+    (`n_angle_compared` cases): not where the exact FK answers `neutral` or the reference's
+    lowest minimum is tied in height with another, since there the EE can turn without raising
+    its COM and the reference's angles are an arbitrary member of that family (which one
+    depends on floating-point noise). The reference (SLSQP) differs between CPUs by about
+    1e-5 mm and 1e-3 deg: the exact answer's errors, which are that noise, are written in
+    1 um and 0.01 deg steps, the learned estimate's in 10 um and 0.1 deg steps (0: below half a
+    step; cablefk.files.TABLE_RESOLUTION); the reference is not polished by the exact FK's own
+    Newton steps, so that it stays independent of the code under test. One-query solve times
+    per domain: reports/performance_exact_fk.csv.
     """
     write_table(table, sm.output.csv, title="Exact FK against eq. 5 multi-start", notes=notes,
                 md_path=sm.output.md)
-    write_table(pd.DataFrame([perf]), sm.output.perf, title="Exact FK timing", notes=f"""
+    write_table(pd.DataFrame([perf, *per_domain]), sm.output.perf, title="Exact FK timing",
+                notes=f"""
     Measured in one run: `single_query_us` median one-query FKModel.solve over every case above
-    (every status); `eq5_query_us` median eq. 5 multi-start time of the same feasible cases;
-    `batch_per_s` one batched solve of {BATCH_ROWS} rows on `batch_threads` threads.""",
+    (every status; per domain in the rows below); `eq5_query_us` median eq. 5 multi-start time
+    of the same feasible cases; `batch_per_s` one batched solve of {BATCH_ROWS} rows on
+    `batch_threads` threads.""",
                 md_path=sm.output.perf_md)
 
 

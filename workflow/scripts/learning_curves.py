@@ -1,7 +1,9 @@
 """Rule learning_curves: FK test error and training cost against training-set size (ours).
 
 Writes reports/learning_curves.csv (errors), reports/performance_learning_curves.csv (fit
-times against samples and neurons) and figures/ext_learning_curves.png.
+times against samples and neurons), figures/ext_learning_curves.png (errors) and
+figures/performance_learning_curves.png (fit times: a timing figure, listed and never compared
+by `make verify`).
 """
 
 import numpy as np
@@ -44,8 +46,11 @@ def main(sm) -> None:
     Wall time (s, one thread, this machine, shared: noisy) to fit one output: per recipe and
     training-set size (`fit_s` of the whole growth), and for the improved recipe at the largest
     size the time to reach each neuron count (rows `improved, growth to neurons`).""")
-    fig = plots.learning_curve_figure(table, pd.DataFrame(growth))
+    fig = plots.learning_curve_figure(table)
     save_figure(fig, str(sm.output.figure))
+    plots.close(fig)
+    fig = plots.learning_cost_figure(table, pd.DataFrame(growth))
+    save_figure(fig, str(sm.output.timing_figure))
     plots.close(fig)
 
 

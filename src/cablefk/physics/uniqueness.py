@@ -121,7 +121,6 @@ def study_length_set(robot: Robot, lengths: ArrayLike, seed: np.random.SeedSeque
     row["n_minima_in_workspace"] = int(inside.sum())
     row["lowest_in_workspace"] = bool(inside[0]) if len(inside) else False
     row["n_taut"] = int(eq.taut.sum())
-    row["basin_share_lowest"] = (eq.minima_counts[0] / eq.n_converged) if eq.n_converged else 0.0
     row["height_gap_m"] = (eq.minima[1, 2] - eq.minima[0, 2]) if eq.n_local_minima > 1 \
         else np.nan
     # Minima tied in height with the lowest may still share its COM (the EE turning about a
@@ -129,6 +128,10 @@ def study_length_set(robot: Robot, lengths: ArrayLike, seed: np.random.SeedSeque
     # then unique although the pose is not.
     tied = eq.minima[:, 2] - eq.minima[0, 2] <= params.minima_height_tol if eq.n_local_minima \
         else np.zeros(0, bool)
+    # A start "ends at the lowest" when it ends at any minimum tied with it: which of tied
+    # minima sorts first is floating-point noise (another CPU sorts them the other way).
+    row["basin_share_lowest"] = (float(eq.minima_counts[tied].sum()) / eq.n_converged
+                                 if eq.n_converged else 0.0)
     spread = np.linalg.norm(eq.minima[tied, :3] - eq.minima[0, :3], axis=1)
     row["lowest_position_unique"] = bool(eq.n_local_minima) and bool(
         np.all(spread < params.minima_tol))
@@ -251,7 +254,11 @@ def summarise_uniqueness(table: pd.DataFrame, settings: UniquenessSettings) -> p
     multi = ok[ok["n_local_minima"] > 1]
     rel = int(table["n_releases"].sum())
     conv = int(table["n_release_converged"].sum())
-    gaps_mm = 1e3 * multi["height_gap_m"]
+    # The gap of a second minimum tied with the lowest (within the height tolerance) is solver
+    # noise (1e-11 m): such a gap is reported as a tie, 0, not as its noise digits.
+    tied = multi["n_tied_lowest"] > 1
+    gaps_mm = 1e3 * multi["height_gap_m"].where(~tied, 0.0)
+    untied_mm = 1e3 * multi.loc[~tied, "height_gap_m"]
 
     def mean_or_nan(values: pd.Series, scale: float = 1.0) -> float:
         return scale * float(values.mean()) if len(values) else np.nan
@@ -273,11 +280,14 @@ def summarise_uniqueness(table: pd.DataFrame, settings: UniquenessSettings) -> p
          int(ok["lowest_position_unique"].sum()), len(ok)),
         ("sets_tied_lowest", "sets whose lowest minimum is a near-tie (another within the "
          "height tolerance)", int((ok["n_tied_lowest"] > 1).sum()), len(ok)),
-        ("median_gap_mm", "median height gap to the second minimum, mm",
-         float(np.median(gaps_mm)) if len(multi) else np.nan, None),
-        ("smallest_gap_mm", "smallest height gap to the second minimum, mm",
+        ("median_gap_mm", "median height gap to the second minimum (0: a tie, within the "
+         "height tolerance), mm", float(np.median(gaps_mm)) if len(multi) else np.nan, None),
+        ("smallest_gap_mm", "smallest height gap to the second minimum (0: a tie), mm",
          float(gaps_mm.min()) if len(multi) else np.nan, None),
-        ("basin_share_lowest_pct", "mean share of starts ending at the lowest minimum, %",
+        ("smallest_untied_gap_mm", "smallest height gap to a second minimum that is not a tie, "
+         "mm", float(untied_mm.min()) if len(untied_mm) else np.nan, None),
+        ("basin_share_lowest_pct", "mean share of starts ending at the lowest minimum (or one "
+         "tied with it), %",
          mean_or_nan(ok["basin_share_lowest"], 100.0), None),
         ("shell_lowest_gap_median_mm", "median height of the rest COM above the lowest point "
          "of the outer shells (eq. 6), mm", float(1e3 * ok["shell_lowest_gap_m"].median())

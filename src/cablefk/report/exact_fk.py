@@ -4,6 +4,18 @@ Every case has a reference answer from the independent eq. 5 multi-start optimis
 (:func:`cablefk.physics.statics.lowest_equilibrium`), the learned estimate
 (``FKModel.predict``) and the exact answer (``FKModel.solve``). Errors: position distance in
 mm, angle as the rotation angle between the two orientations in deg.
+
+Angles are compared only where the orientation is unique: not where the exact FK answers
+``neutral`` (a family of minima of equal height: the EE can turn without raising its COM),
+nor where the reference's own multi-start finds a second minimum tied in height with its
+lowest. There the reference's angles are one arbitrary member of the family (which one
+depends on floating-point noise: another CPU picks another), so an angle error against them
+measures nothing. Positions stay compared: the COM of such a family is unique.
+
+The exact answer's errors are at the reference's noise (SLSQP, about 1e-5 mm and 1e-3 deg
+between CPUs); the table writes them at a resolution above it
+(cablefk.files.TABLE_RESOLUTION) rather than polishing the reference with the code under
+test's own Newton steps, which would make the reference depend on it.
 """
 
 from __future__ import annotations
@@ -38,26 +50,43 @@ def angle_error(a: ArrayLike, b: ArrayLike) -> FloatArray:
     return np.arccos(np.clip(cos, -1.0, 1.0))
 
 
+def orientation_unique(status: ArrayLike, ref_unique: ArrayLike | None = None) -> NDArray:
+    """``(m,)`` bool: the orientation of the case's lowest equilibrium is unique, so angle
+    errors against the reference mean something: the exact FK did not answer ``neutral`` and
+    (if given) the reference's lowest minimum has no tie in height (``ref_unique``)."""
+    unique = np.asarray(status) != "neutral"
+    if ref_unique is not None:
+        unique &= np.asarray(ref_unique, dtype=bool)
+    return unique
+
+
 def case_frame(domain: str, reference: FloatArray, ref_status: ArrayLike, estimate: FloatArray,
-               pose: FloatArray, status: ArrayLike, seconds: ArrayLike) -> pd.DataFrame:
+               pose: FloatArray, status: ArrayLike, seconds: ArrayLike,
+               ref_unique: ArrayLike | None = None) -> pd.DataFrame:
     """One row per case: statuses, errors of the estimate and of the exact answer, time.
 
     Args:
         domain: the domain's name; reference: ``(m, 6)`` eq. 5 multi-start poses (NaN where
             it found none); ref_status: ``(m,)`` its statuses; estimate, pose: ``(m, 6)``
             learned and exact poses; status: ``(m,)`` exact-FK statuses; seconds: ``(m,)``
-            wall time of each one-query ``solve``, s.
+            wall time of each one-query ``solve``, s; ref_unique: ``(m,)`` the reference's
+            lowest minimum is unique in height (``EquilibriumResult.unique_lowest``;
+            ``None``: not known, only the exact FK's ``neutral`` counts).
+
+    Angle errors (learned and exact) are NaN where the orientation is not unique
+    (:func:`orientation_unique`): the reference's angles are arbitrary there.
     """
-    neutral = np.asarray(status) == "neutral"
+    unique = orientation_unique(status, ref_unique)
     ang = np.degrees(angle_error(pose, reference))
     return pd.DataFrame({
         "domain": domain, "reference_status": np.asarray(ref_status, dtype=str),
         "status": np.asarray(status, dtype=str),
+        "orientation_unique": unique,
         "learned_position_mm": 1e3 * position_error(estimate, reference),
-        "learned_angle_deg": np.degrees(angle_error(estimate, reference)),
+        "learned_angle_deg": np.where(unique, np.degrees(angle_error(estimate, reference)),
+                                      np.nan),
         "exact_position_mm": 1e3 * position_error(pose, reference),
-        # A neutral answer's angles are a representative of a family: not compared.
-        "exact_angle_deg": np.where(neutral, np.nan, ang),
+        "exact_angle_deg": np.where(unique, ang, np.nan),
         "exact_abs_x_mm": 1e3 * np.abs(pose[:, 0] - reference[:, 0]),
         "exact_abs_y_mm": 1e3 * np.abs(pose[:, 1] - reference[:, 1]),
         "exact_abs_z_mm": 1e3 * np.abs(pose[:, 2] - reference[:, 2]),
@@ -90,7 +119,10 @@ def domain_row(cases: pd.DataFrame) -> dict[str, Any]:
         (cases["status"][cases["reference_status"] == "infeasible"] == "infeasible").mean()
     ) if (cases["reference_status"] == "infeasible").any() else np.nan
     row.update(_stats(cases.loc[ref_ok, "learned_position_mm"], "learned_position_mm"))
-    row.update(_stats(cases.loc[ref_ok, "learned_angle_deg"], "learned_angle_deg"))
+    unique = cases["orientation_unique"].to_numpy(bool) if "orientation_unique" in cases \
+        else np.ones(n, bool)
+    row["n_angle_compared"] = int((ref_ok & unique).sum())
+    row.update(_stats(cases.loc[ref_ok & unique, "learned_angle_deg"], "learned_angle_deg"))
     row.update(_stats(cases.loc[ref_ok & solved, "exact_position_mm"], "exact_position_mm"))
     row.update(_stats(cases.loc[ref_ok & solved, "exact_angle_deg"], "exact_angle_deg"))
     axes = cases.loc[ref_ok & solved, ["exact_abs_x_mm", "exact_abs_y_mm", "exact_abs_z_mm"]]
@@ -122,24 +154,25 @@ def performance_row(single_s: ArrayLike, eq5_s: ArrayLike, batch_per_s: float,
             "batch_per_s": float(batch_per_s)}
 
 
-def _reference_one(robot, params, task) -> tuple[FloatArray, str, float]:
+def _reference_one(robot, params, task) -> tuple[FloatArray, str, float, bool]:
     from cablefk.physics.statics import lowest_equilibrium
 
     lengths, seed = task
     res = lowest_equilibrium(robot, lengths, seed=seed, params=params)
-    return res.pose, res.status, res.seconds
+    return res.pose, res.status, res.seconds, bool(res.unique_lowest)
 
 
 def reference_equilibria(robot, lengths: ArrayLike, params, root: np.random.SeedSequence,
-                         workers: int = 1) -> tuple[FloatArray, NDArray, FloatArray]:
+                         workers: int = 1) -> tuple[FloatArray, NDArray, FloatArray, NDArray]:
     """Eq. 5 multi-start of each of ``(m, n)`` lengths, on ``workers`` processes.
 
     Case ``k`` draws its random starts from ``root.spawn(m)[k]``, so the answer does not depend
     on ``workers``.
 
     Returns:
-        ``(poses (m, 6), statuses (m,), seconds (m,))``: poses NaN where none was found;
-        ``seconds`` is each solve's own wall time.
+        ``(poses (m, 6), statuses (m,), seconds (m,), unique (m,))``: poses NaN where none was
+        found; ``seconds`` is each solve's own wall time; ``unique``: no second minimum
+        within the height tolerance of the lowest (``EquilibriumResult.unique_lowest``).
     """
     from concurrent.futures import ProcessPoolExecutor
     from functools import partial
@@ -153,4 +186,4 @@ def reference_equilibria(robot, lengths: ArrayLike, params, root: np.random.Seed
     else:
         out = [run(t) for t in tasks]
     return (np.array([o[0] for o in out]).reshape(len(L), 6), np.array([o[1] for o in out]),
-            np.array([o[2] for o in out]))
+            np.array([o[2] for o in out]), np.array([o[3] for o in out], dtype=bool))

@@ -7,6 +7,7 @@ from pathlib import Path
 from typing import Any, NamedTuple
 
 import matplotlib
+import numpy as np
 
 matplotlib.use("Agg")
 
@@ -172,49 +173,68 @@ def output_error_figure(errors, split: str, outputs, display, colours=("0.55", "
     return fig
 
 
-def learning_curve_figure(table, growth):
-    """Our learning-curve figure: test MAE and fit time against training-set size, and fit
-    time against neurons.
+def learning_curve_figure(table):
+    """Our learning-curve figure: test MAE against training-set size, one panel per unit.
+
+    No timing is drawn here (the fit times are :func:`learning_cost_figure`, a figure of its
+    own, named as a timing): a time moves between runs, and in a shared figure its tick labels
+    would move the layout of the error panels too.
 
     Args:
         table: rows of :func:`cablefk.learn.curves.learning_curves` (``recipe``, ``n_train``,
-            ``output``, ``test_mae``, ``unit``, ``fit_s``).
-        growth: its growth rows (``output``, ``neurons``, ``seconds``).
-
-    Returns:
-        The figure (one MAE panel per unit, a fit-time panel and a growth panel).
+            ``output``, ``test_mae``, ``unit``).
     """
     units = list(dict.fromkeys(table["unit"]))
-    fig, axes = figure(1, len(units) + 2, figsize=(4 * (len(units) + 2), 3.6))
-    styles = {"paper": "--", "improved": "-"}
+    fig, axes = figure(1, len(units), figsize=(4 * len(units), 3.6))
+    axes = np.atleast_1d(axes)
     outputs = list(dict.fromkeys(table["output"]))
     colour = {o: f"C{i}" for i, o in enumerate(outputs)}
     sizes = sorted(set(table["n_train"]))
-    letters = "abcdefgh"
-    for i, (ax, unit) in enumerate(zip(axes, units, strict=False)):
+    for i, (ax, unit) in enumerate(zip(axes, units, strict=True)):
         for (recipe, o), grp in table[table["unit"] == unit].groupby(["recipe", "output"]):
-            ax.loglog(grp["n_train"], grp["test_mae"], styles[recipe], marker="o", ms=3,
-                      color=colour[o], label=f"{o}, {recipe}")
+            ax.loglog(grp["n_train"], grp["test_mae"], _CURVE_STYLES[recipe], marker="o",
+                      ms=3, color=colour[o], label=f"{o}, {recipe}")
         ax.set(xlabel="training samples", ylabel=f"test MAE ({unit})",
-               title=f"({letters[i]}) test error, {unit}")
+               title=f"({'abcdefgh'[i]}) test error, {unit}")
         ax.legend(fontsize=7)
-    ax = axes[len(units)]
-    for (recipe, o), grp in table.groupby(["recipe", "output"]):
-        ax.loglog(grp["n_train"], grp["fit_s"], styles[recipe], marker="o", ms=3,
-                  color=colour[o], label=f"{o}, {recipe}")
-    ax.set(xlabel="training samples", ylabel="fit time per output (s)",
-           title=f"({letters[len(units)]}) training cost against samples")
-    ax.legend(fontsize=7)
-    ax = axes[-1]
-    for o, grp in growth.groupby("output"):
-        ax.plot(grp["neurons"], grp["seconds"], color=colour[o], label=o)
-    ax.set(xlabel="neurons", ylabel="growth time (s)",
-           title=f"({letters[len(units) + 1]}) cost against neurons (largest size)")
-    ax.legend(fontsize=7)
-    for ax in axes[:len(units) + 1]:  # after loglog, which resets the tick locators
-        ax.set_xticks(sizes, labels=[f"{s / 1000:g}k" for s in sizes])
+        ax.set_xticks(sizes, labels=[f"{s / 1000:g}k" for s in sizes])  # after loglog
         ax.minorticks_off()
     fig.suptitle("Learning curves (ours): dashed paper recipe (raw lengths, paper's counts), "
                  "solid improved inputs with the stopping rule", fontsize=9)
+    fig.tight_layout()
+    return fig
+
+
+_CURVE_STYLES = {"paper": "--", "improved": "-"}
+
+
+def learning_cost_figure(table, growth):
+    """The learning curves' training cost (a timing figure): fit time against training-set
+    size, and growth time against neurons at the largest size.
+
+    Args:
+        table: rows of :func:`cablefk.learn.curves.learning_curves` (``recipe``, ``n_train``,
+            ``output``, ``fit_s``).
+        growth: its growth rows (``output``, ``neurons``, ``seconds``).
+    """
+    fig, (ax, ax2) = figure(1, 2, figsize=(8, 3.6))
+    outputs = list(dict.fromkeys(table["output"]))
+    colour = {o: f"C{i}" for i, o in enumerate(outputs)}
+    sizes = sorted(set(table["n_train"]))
+    for (recipe, o), grp in table.groupby(["recipe", "output"]):
+        ax.loglog(grp["n_train"], grp["fit_s"], _CURVE_STYLES[recipe], marker="o", ms=3,
+                  color=colour[o], label=f"{o}, {recipe}")
+    ax.set(xlabel="training samples", ylabel="fit time per output (s)",
+           title="(a) training cost against samples")
+    ax.legend(fontsize=7)
+    ax.set_xticks(sizes, labels=[f"{s / 1000:g}k" for s in sizes])
+    ax.minorticks_off()
+    for o, grp in growth.groupby("output"):
+        ax2.plot(grp["neurons"], grp["seconds"], color=colour[o], label=o)
+    ax2.set(xlabel="neurons", ylabel="growth time (s)",
+            title="(b) cost against neurons (largest size)")
+    ax2.legend(fontsize=7)
+    fig.suptitle("Learning curves (ours), a timing: wall time of one fit, this machine",
+                 fontsize=9)
     fig.tight_layout()
     return fig

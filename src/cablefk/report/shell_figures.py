@@ -78,10 +78,24 @@ MARKS = {"shells": ("v", "C4", "lowest point of the outer shells (lower bound)")
          "mujoco": ("x", "k", "MuJoCo rest pose")}
 
 
+#: Where solver output places something on a figure (a marker, the slice), it is placed at
+#: this resolution, m: the SOCP and SLSQP points are accurate to about 1 um and differ by that
+#: between CPUs, enough to move a marker's antialiased edge; 10 um is a twentieth of a pixel.
+DRAW_RESOLUTION_M = 1e-5
+#: The slice is drawn at the SOCP point's y to this resolution, m (the 4 decimals its title
+#: prints): the shells' circles in the slice depend on y.
+SLICE_RESOLUTION_M = 1e-4
+
+
+def _placed(value, resolution: float) -> np.ndarray:
+    return np.round(np.asarray(value, dtype=float) / resolution) * resolution
+
+
 def mark(ax, points: dict[str, np.ndarray], dims: list[int]) -> None:
-    """The four lowest points on ``ax``, coordinates ``dims`` of each."""
+    """The four lowest points on ``ax``, coordinates ``dims`` of each (placed at
+    :data:`DRAW_RESOLUTION_M`)."""
     for key, (marker, color, label) in MARKS.items():
-        p = points[key][dims]
+        p = _placed(points[key][dims], DRAW_RESOLUTION_M)
         edge = "C2" if key == "eq5" else None
         ax.scatter(*p, marker=marker, s=70 if key == "eq5" else 40, facecolors=color,
                    edgecolors=edge, color=None if edge else color, label=label, zorder=5)
@@ -116,8 +130,9 @@ def draw_intersection_3d(ax, robot, lengths, pose, points, grid_points) -> None:
 
 def draw_intersection_slice(ax, robot, lengths, points, slice_points, grid_points) -> None:
     """Fig. 5, right: how many shells contain each point of the vertical slice through the
-    SOCP point, with every shell's circles and the lowest points."""
-    y = points["socp"][1]
+    SOCP point (its y at :data:`SLICE_RESOLUTION_M`), with every shell's circles and the lowest
+    points."""
+    y = float(_placed(points["socp"][1], SLICE_RESOLUTION_M))
     inner, outer = shells.shell_radii(robot, lengths)
     # View: the intersection's bounding box, widened by its own size on each side.
     box = shells.intersection_box(robot, lengths, grid_points)

@@ -16,6 +16,13 @@ from numpy.typing import NDArray
 
 FloatArray = NDArray[np.float64]
 
+#: A cable's taut state is disputed only where the method that calls it slack meets a tension
+#: above this from the other method, N (1 mN: 60 times below the tension goal of 1 % of the
+#: weight, 100 times above the SOCP's tension noise). Whether a cable that carries (almost) no
+#: load is "at its length" is decided by a 1 um threshold (statics.taut_tol_m) inside the
+#: SOCP's own accuracy, and flips between CPUs; such a cable is a near-tie, not a dispute.
+DISPUTE_N = 1e-3
+
 SUMMARY_COLUMNS = [
     "samples", "count", "socp_optimal", "position_max_mm", "position_p99_mm",
     "position_median_mm", "tension_max_n", "tension_p99_n", "tension_median_n",
@@ -48,12 +55,18 @@ def sample_errors(ids: np.ndarray, res: Mapping[str, np.ndarray], sim_tension: F
                            "position_error_m": res["position_error_m"],
                            "tension_error_n": res["tension_error_n"],
                            "n_taut_socp": res["n_taut_socp"]})
-    # A cable is disputed when it is at its length for the SOCP but carries no simulator
-    # tension, or the other way round; such cables carry (almost) no load either way.
-    disputed = res["taut"] != (sim_tension > 0)
+    # A cable is disputed when one method calls it slack (the SOCP: not at its length; the
+    # simulator: no tension) while the other gives it more than DISPUTE_N of tension. Cables
+    # whose taut state differs at the 1 um threshold alone (near-ties) carry (almost) no load
+    # either way: the largest tension either method gives one is listed.
+    socp_taut, socp_tension = np.asarray(res["taut"], bool), np.asarray(res["tension"], float)
+    sim_taut = sim_tension > 0
+    disputed = ((~socp_taut & (sim_tension > DISPUTE_N))
+                | (~sim_taut & (socp_tension > DISPUTE_N)))
+    near_tie = socp_taut != sim_taut
     errors["taut_agrees"] = ~disputed.any(axis=1)
     errors["disputed_tension_n"] = np.where(
-        disputed, np.maximum(res["tension"], sim_tension), 0.0).max(axis=1)
+        near_tie, np.maximum(socp_tension, sim_tension), 0.0).max(axis=1)
     errors["fails"] = ((errors["status"] != "optimal")
                        | ~(errors["position_error_m"] <= pos_tol)
                        | ~(errors["tension_error_n"] <= frac * weight))
@@ -98,8 +111,12 @@ def notes(errors: pd.DataFrame, n_rows: int, n_converged: int, n_kept: int, back
         f"simulator's rest position; SOCP tensions (duals made unique by the moment balance) "
         f"vs the simulator's, largest per-cable difference. Goals: position within "
         f"{1e3 * pos_tol:g} mm, tensions within {100 * frac:g} % of the weight "
-        f"({frac * weight:.4g} N). The taut sets agree when every cable at its length "
-        f"for the SOCP (within statics.taut_tol_m) carries simulator tension and vice versa; "
-        f"a disputed cable is one at its length with (almost) no tension, whose largest "
-        f"tension either way is listed.\n\n"
+        f"({frac * weight:.4g} N). The taut sets agree when no cable is disputed: one that a "
+        f"method calls slack (the SOCP: not at its length within statics.taut_tol_m; the "
+        f"simulator: no tension) while the other gives it more than {1e3 * DISPUTE_N:g} mN. "
+        f"Cables whose taut state differs only at the 1 um threshold, inside the SOCP's "
+        f"accuracy, are near-ties: `disputed_cable_tension_max_n` is the largest tension "
+        f"either method gives one. Distances are written in 10 um steps, tensions in 1 mN "
+        f"steps (0: below half a step; the SOCP is accurate to about 1 um and 1e-5 N, "
+        f"cablefk.files.TABLE_RESOLUTION).\n\n"
         f"Failing samples ({len(failing)}): {listed or 'none'}.")

@@ -72,11 +72,14 @@ class Tolerance:
 
 @dataclasses.dataclass(frozen=True)
 class FileSpec:
-    """What one table needs beyond the defaults: row keys, per-row and per-column tolerances."""
+    """What one table needs beyond the defaults: row keys, per-row, per-column and per-unit
+    tolerances (``units``: for a table written at a coarser resolution than the unit's default,
+    cablefk.files.TABLE_RESOLUTION)."""
 
     key: tuple[str, ...] = ()
     rows: tuple[tuple[re.Pattern[str], Tolerance], ...] = ()
     columns: Mapping[str, Tolerance] = dataclasses.field(default_factory=dict)
+    units: Mapping[str, Tolerance] = dataclasses.field(default_factory=dict)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -108,7 +111,8 @@ class Spec:
         return FileSpec()
 
     def tolerance(self, fspec: FileSpec, column: str, row_key: str, unit: str | None) -> Tolerance:
-        """The tolerance of one cell (first match: file column, file row, counts, unit)."""
+        """The tolerance of one cell (first match: file column, file row, counts, the file's
+        unit, unit)."""
         if column in fspec.columns:
             return fspec.columns[column]
         for pattern, tol in fspec.rows:
@@ -116,9 +120,11 @@ class Spec:
                 return tol
         if self.exact_columns.search(column):
             return Tolerance(exact=True)
-        for candidate in (column_unit(column, self.units), unit):
-            if candidate is not None and candidate in self.units:
-                return self.units[candidate]
+        candidates = (column_unit(column, self.units), unit)
+        for table in (fspec.units, self.units):
+            for candidate in candidates:
+                if candidate is not None and candidate in table:
+                    return table[candidate]
         return self.default
 
 
@@ -145,7 +151,9 @@ def load_spec(path: str | Path) -> Spec:
             rows=tuple((re.compile(pat), Tolerance.parse(tol, f"files.{name}.rows.{pat}"))
                        for pat, tol in (entry.get("rows") or {}).items()),
             columns={col: Tolerance.parse(tol, f"files.{name}.columns.{col}")
-                     for col, tol in (entry.get("columns") or {}).items()})
+                     for col, tol in (entry.get("columns") or {}).items()},
+            units={u: Tolerance.parse(tol, f"files.{name}.units.{u}")
+                   for u, tol in (entry.get("units") or {}).items()})
     return Spec(
         default=Tolerance.parse(doc["default"], "default"),
         units={u: Tolerance.parse(t, f"units.{u}") for u, t in (doc.get("units") or {}).items()},
