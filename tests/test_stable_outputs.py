@@ -94,16 +94,18 @@ def test_a_neutral_case_is_left_out_of_the_angle_statistics():
     assert row["learned_position_mm_max"] == 0.0  # positions stay compared: unique COM
 
 
-def test_a_reference_tie_is_left_out_of_the_angle_statistics():
+def test_a_reference_tie_alone_is_recorded_not_excluded():
+    """The reference's tie flag flips with summation order in nearly flat valleys; the exact
+    FK's classification decides, the flag is kept for inspection."""
     ref = np.zeros((2, 6))
     estimate = ref.copy()
     estimate[:, 3] = np.radians([1.0, 30.0])
     cases = exact_fk.case_frame("d", ref, ["optimal"] * 2, estimate, ref, ["exact", "exact"],
                                 [1e-5] * 2, ref_unique=[True, False])
+    assert cases["reference_unique"].tolist() == [True, False]
     row = exact_fk.domain_row(cases)
-    assert row["n_angle_compared"] == 1
-    assert row["learned_angle_deg_max"] == pytest.approx(1.0)
-    assert np.isnan(cases["exact_angle_deg"].iloc[1])
+    assert row["n_angle_compared"] == 2
+    assert row["learned_angle_deg_max"] == pytest.approx(30.0)
 
 
 # --------------------------------------------------------------------------- validation

@@ -77,10 +77,12 @@ def main(sm) -> None:
     neutral more than 0.1 mm from the reference (or where it found none). Errors over the
     cases the reference solved (exact errors over the answered ones; a neutral answer's angles
     are not compared). Angles are compared only where the orientation is unique
-    (`n_angle_compared` cases): not where the exact FK answers `neutral` or the reference's
-    lowest minimum is tied in height with another, since there the EE can turn without raising
-    its COM and the reference's angles are an arbitrary member of that family (which one
-    depends on floating-point noise). The reference (SLSQP) differs between CPUs by about
+    (`n_angle_compared` cases): not where the exact FK answers `neutral`, since there the EE
+    can turn without raising its COM and the reference's angles are an arbitrary member of
+    that family (which one depends on floating-point noise); the exact answer's angle errors
+    elsewhere check that classification. The reference's own tie flag is not used: in nearly
+    flat valleys it flips with summation order (cablefk.report.exact_fk).
+    The reference (SLSQP) differs between CPUs by about
     1e-5 mm and 1e-3 deg: the exact answer's errors, which are that noise, are written in
     1 um and 0.01 deg steps, the learned estimate's in 10 um and 0.1 deg steps (0: below half a
     step; cablefk.files.TABLE_RESOLUTION); the reference is not polished by the exact FK's own

@@ -6,11 +6,16 @@ Every case has a reference answer from the independent eq. 5 multi-start optimis
 mm, angle as the rotation angle between the two orientations in deg.
 
 Angles are compared only where the orientation is unique: not where the exact FK answers
-``neutral`` (a family of minima of equal height: the EE can turn without raising its COM),
-nor where the reference's own multi-start finds a second minimum tied in height with its
-lowest. There the reference's angles are one arbitrary member of the family (which one
-depends on floating-point noise: another CPU picks another), so an angle error against them
-measures nothing. Positions stay compared: the COM of such a family is unique.
+``neutral`` (a family of minima of equal height: the EE can turn without raising its COM).
+There the reference's angles are one arbitrary member of the family (which one depends on
+floating-point noise: another CPU picks another), so an angle error against them measures
+nothing. Positions stay compared: the COM of such a family is unique. The reference's own
+tie flag (a second minimum within the height tolerance of its lowest) is recorded
+(``reference_unique``) but not used: in a nearly flat valley its starts stop at points 0.1 mm
+apart within 1e-7 m of height, so the flag flips with summation order (measured: one case of
+600 between one and two BLAS threads) while the exact FK's classification, from the KKT
+conditions, does not; where the exact FK says ``exact`` its angles agree with the reference's
+(``exact_angle_deg``), which checks that classification.
 
 The exact answer's errors are at the reference's noise (SLSQP, about 1e-5 mm and 1e-3 deg
 between CPUs); the table writes them at a resolution above it
@@ -50,14 +55,10 @@ def angle_error(a: ArrayLike, b: ArrayLike) -> FloatArray:
     return np.arccos(np.clip(cos, -1.0, 1.0))
 
 
-def orientation_unique(status: ArrayLike, ref_unique: ArrayLike | None = None) -> NDArray:
+def orientation_unique(status: ArrayLike) -> NDArray:
     """``(m,)`` bool: the orientation of the case's lowest equilibrium is unique, so angle
-    errors against the reference mean something: the exact FK did not answer ``neutral`` and
-    (if given) the reference's lowest minimum has no tie in height (``ref_unique``)."""
-    unique = np.asarray(status) != "neutral"
-    if ref_unique is not None:
-        unique &= np.asarray(ref_unique, dtype=bool)
-    return unique
+    errors against the reference mean something: the exact FK did not answer ``neutral``."""
+    return np.asarray(status) != "neutral"
 
 
 def case_frame(domain: str, reference: FloatArray, ref_status: ArrayLike, estimate: FloatArray,
@@ -70,15 +71,15 @@ def case_frame(domain: str, reference: FloatArray, ref_status: ArrayLike, estima
             it found none); ref_status: ``(m,)`` its statuses; estimate, pose: ``(m, 6)``
             learned and exact poses; status: ``(m,)`` exact-FK statuses; seconds: ``(m,)``
             wall time of each one-query ``solve``, s; ref_unique: ``(m,)`` the reference's
-            lowest minimum is unique in height (``EquilibriumResult.unique_lowest``;
-            ``None``: not known, only the exact FK's ``neutral`` counts).
+            lowest minimum has no tie in height (``EquilibriumResult.unique_lowest``), kept
+            as ``reference_unique`` for inspection, not used (see the module's notes).
 
     Angle errors (learned and exact) are NaN where the orientation is not unique
     (:func:`orientation_unique`): the reference's angles are arbitrary there.
     """
-    unique = orientation_unique(status, ref_unique)
+    unique = orientation_unique(status)
     ang = np.degrees(angle_error(pose, reference))
-    return pd.DataFrame({
+    frame = pd.DataFrame({
         "domain": domain, "reference_status": np.asarray(ref_status, dtype=str),
         "status": np.asarray(status, dtype=str),
         "orientation_unique": unique,
@@ -91,6 +92,9 @@ def case_frame(domain: str, reference: FloatArray, ref_status: ArrayLike, estima
         "exact_abs_y_mm": 1e3 * np.abs(pose[:, 1] - reference[:, 1]),
         "exact_abs_z_mm": 1e3 * np.abs(pose[:, 2] - reference[:, 2]),
         "seconds": np.asarray(seconds, dtype=float)})
+    if ref_unique is not None:
+        frame.insert(3, "reference_unique", np.asarray(ref_unique, dtype=bool))
+    return frame
 
 
 def _stats(values: pd.Series, prefix: str) -> dict[str, float]:
