@@ -167,3 +167,30 @@ def test_a_start_at_a_minimum_tied_with_the_lowest_counts_as_at_the_lowest(monke
                                       statics.StaticsParams(), None)
     assert row["n_tied_lowest"] == 2
     assert row["basin_share_lowest"] == pytest.approx(0.8)  # 3 + 5 of 10, whichever sorts first
+
+
+# --------------------------------------------------------------------------- figures
+def test_a_trajectory_figure_that_differs_is_a_known_limit_with_its_table_named():
+    name = "figures/fig03_ee_size.png"
+    assert SPEC.sensitive[name] == "reports/ee_size.csv"
+    res = verify.compare_file(name, b"png-amd", b"png-intel", SPEC)
+    assert res.status == verify.SENSITIVE and not res.failed
+    assert "known limit" in verify.report([res])
+    assert verify.compare_file(name, b"same", b"same", SPEC).status == verify.REPRODUCED
+    other = verify.compare_file("figures/fig05_workspace_intersection.png", b"a", b"b", SPEC)
+    assert other.failed  # every other figure must reproduce its pixels
+
+
+def test_a_marker_is_placed_at_the_drawing_resolution():
+    from cablefk.report import plots, shell_figures
+
+    fig, ax = plots.figure()
+    base = {k: np.array([0.0123456, -0.0786, 0.0891234]) for k in shell_figures.MARKS}
+    noisy = {k: v + 1e-7 for k, v in base.items()}  # the SOCP's noise
+    shell_figures.mark(ax, base, [0, 2])
+    shell_figures.mark(ax, noisy, [0, 2])
+    offsets = [c.get_offsets() for c in ax.collections]
+    half = len(offsets) // 2
+    for a, b in zip(offsets[:half], offsets[half:], strict=True):
+        np.testing.assert_array_equal(a, b)
+    plots.close(fig)

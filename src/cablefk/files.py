@@ -124,9 +124,10 @@ TABLE_RESOLUTION: dict[str, dict[str, float]] = {
     # largest tension error in 0.01 % of the weight.
     "validation_equilibrium.csv": {"mm": 1e-2, "n": 1e-3,
                                    "tension_max_pct_of_weight": 1e-2},
-    # The eq. 5 row: SLSQP against the simulator, errors at solver noise (1e-6 mm, 1e-4 deg,
-    # moving by 1 % between CPUs); the learned rows' errors are 0.1 to 10 mm / deg.
-    "baselines.csv": {"mm": 1e-4, "deg": 1e-3, "rel": 1e-4},
+    # The eq. 5 row: SLSQP against the simulator, errors at solver noise (1e-6 mm, 6e-5 deg,
+    # moving by 0.5 % between CPUs, i.e. 5e-9 mm and 3e-7 deg); the learned rows' errors are
+    # 0.05 to 10 mm / deg, and reports/comparison.csv divides them, so no coarser.
+    "baselines.csv": {"mm": 1e-5, "deg": 1e-4, "rel": 1e-4},
     # Learned models against settled MuJoCo poses, whose settling noise between CPUs is about
     # 1e-6 deg (7th digit of a 6 deg error).
     "offmanifold.csv": {"mm": 1e-4, "deg": 1e-3},

@@ -78,6 +78,18 @@ ignore:
   - "figures/.*"
   - "reports/.*"
 
+# Figures drawn from a simulated trajectory (MuJoCo over tens of seconds): the simulation
+# amplifies noise (measured: a 1e-12 m change of one anchor moves the open-loop path by 2e-7 m
+# after 20 s; on another CPU fig. 3 differed in 24 antialiased pixels), and no rounding of the
+# drawn data to a resolution that does not show can absorb that over 20 000 vertices. Their
+# pixels are compared, and a difference is listed as `sensitive` (a known limit, not a
+# failure); the table named here, compared within tolerance, is their check.
+sensitive:
+  figures/fig03_ee_size.png: reports/ee_size.csv
+  figures/fig13_tracking_errors.png: reports/tracking.csv
+  figures/fig14_path_3d.png: reports/tracking.csv
+  figures/fig16_emulated_tracking_errors.png: reports/emulated_experiment.csv
+
 # Files whose text is a verdict rather than a view: compared line by line, exactly, although
 # they match `ignore` above.
 compare_text:
@@ -97,10 +109,10 @@ files:
       mm: {rtol: 1.0e-5, atol: 2.0e-4}
       deg: {rtol: 1.0e-5, atol: 2.0e-3}
   reports/baselines.csv:
-    # Written at 1e-4 mm, 1e-3 deg, 1e-4 of the reference (the eq. 5 row is SLSQP noise).
+    # Written at 1e-5 mm, 1e-4 deg, 1e-4 of the reference (the eq. 5 row is SLSQP noise).
     units:
-      mm: {rtol: 1.0e-5, atol: 2.0e-4}
-      deg: {rtol: 1.0e-5, atol: 2.0e-3}
+      mm: {rtol: 1.0e-5, atol: 2.0e-5}
+      deg: {rtol: 1.0e-5, atol: 2.0e-4}
       rel: {rtol: 1.0e-5, atol: 2.0e-4}
   reports/fk_exact.csv:
     key: [domain]

@@ -33,6 +33,9 @@ import yaml
 from cablefk.files import column_unit
 
 REPRODUCED, DIFFERS, TIMING, MISSING, NEW = "reproduced", "differs", "timing", "missing", "new"
+#: A figure drawn from a simulated trajectory whose pixels differ: a known limit, not a failure
+#: (the trajectory amplifies noise; its table, compared within tolerance, is the check).
+SENSITIVE = "sensitive"
 
 
 # --------------------------------------------------------------------------- tolerances
@@ -95,6 +98,8 @@ class Spec:
     ignore: tuple[str, ...] = ()
     compare_text: tuple[str, ...] = ()
     files: Mapping[str, FileSpec] = dataclasses.field(default_factory=dict)
+    #: figure -> the table that checks it (a figure of a simulated trajectory, see SENSITIVE)
+    sensitive: Mapping[str, str] = dataclasses.field(default_factory=dict)
 
     def is_timing_file(self, name: str) -> bool:
         return any(fnmatch.fnmatch(name, pat) for pat in self.timing_files)
@@ -163,6 +168,7 @@ def load_spec(path: str | Path) -> Spec:
         timing_rows=_regex(timing, "rows"),
         ignore=tuple(doc.get("ignore", [])),
         compare_text=tuple(doc.get("compare_text", [])),
+        sensitive={str(k): str(v) for k, v in (doc.get("sensitive") or {}).items()},
         files=files)
 
 
@@ -293,6 +299,8 @@ def compare_file(name: str, ours: bytes, committed: bytes, spec: Spec) -> FileRe
         diffs = _text_differences(ours.decode(errors="replace"), committed.decode(errors="replace"))
     else:
         diffs = [Difference("-", "sha256", _digest(ours), _digest(committed), "exact")]
+        if name in spec.sensitive:
+            return FileResult(name, SENSITIVE, tuple(diffs))
     return FileResult(name, DIFFERS if diffs else REPRODUCED, tuple(diffs))
 
 
@@ -437,12 +445,16 @@ def report(results: Sequence[FileResult], max_lines: int = 20) -> str:
     notes = {TIMING: "  (timing file: not compared)", MISSING: "  (committed, not in ours)",
              NEW: "  (in ours, not committed)"}
     for res in results:
-        lines.append(f"{res.status:<10}  {res.name}{notes.get(res.status, '')}")
+        note = notes.get(res.status, "")
+        if res.status == SENSITIVE:
+            note = ("  (pixels differ: drawn from a simulated trajectory, which amplifies noise; "
+                    "known limit, checked by its table)")
+        lines.append(f"{res.status:<10}  {res.name}{note}")
         lines += [f"    {d}" for d in res.differences[:max_lines]]
         if len(res.differences) > max_lines:
             lines.append(f"    ... and {len(res.differences) - max_lines} more")
     failed = [r.name for r in results if r.failed]
-    compared = sum(r.status in (REPRODUCED, DIFFERS) for r in results)
+    compared = sum(r.status in (REPRODUCED, DIFFERS, SENSITIVE) for r in results)
     lines.append(f"verify: {len(failed)} file(s) differ: {', '.join(failed)}" if failed else
                  f"verify: all {compared} compared files reproduced")
     return "\n".join(lines)
