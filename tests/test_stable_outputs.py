@@ -194,3 +194,26 @@ def test_a_marker_is_placed_at_the_drawing_resolution():
     for a, b in zip(offsets[:half], offsets[half:], strict=True):
         np.testing.assert_array_equal(a, b)
     plots.close(fig)
+
+
+def test_a_rest_on_a_family_of_tied_minima_is_judged_by_its_com():
+    """Tied minima sharing the COM are samples of one family; a rest on the family between
+    two samples (0.15 mm from each) is at the lowest, and no near-tie."""
+    from .test_workspace import _FixedSettler
+
+    robot = paper_robot()
+    lengths = robot.ik(np.array([0.0, 0.05, 0.1, 0, 0, 0]))
+    low = statics.lowest_equilibrium(robot, lengths, starts=2, seed=0).pose
+    turned = low + np.array([0, 0, 1e-12, 0, 0, 0.02])  # 0.28 mm of attachment motion
+    eq = type("Eq", (), {"status": statics.OPTIMAL, "pose": low,
+                         "minima": np.array([low, turned])})()
+    between = low + np.array([0, 0, 0, 0, 0, 0.01])
+    cfg = uniqueness.UniquenessSettings(releases=2, match_tol=1e-4, match_margin=2.0)
+    tied = np.array([True, True])
+    args = (robot, lengths, eq, tied, np.random.default_rng(0), cfg, _FixedSettler(between))
+    as_points = uniqueness._releases(*args)
+    assert as_points["n_release_at_lowest"] == 0  # 0.14 mm from either sample
+    assert as_points["n_release_near_match_tol"] == 2
+    on_family = uniqueness._releases(*args, family=True)
+    assert on_family["n_release_at_lowest"] == 2
+    assert on_family["n_release_near_match_tol"] == 0

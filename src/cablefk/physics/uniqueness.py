@@ -143,14 +143,15 @@ def study_length_set(robot: Robot, lengths: ArrayLike, seed: np.random.SeedSeque
     bound = statics.outer_ball_lowest_point(robot, lengths, tensions=False)
     row["shell_lowest_gap_m"] = float(eq.pose[2] - bound.position[2])
     row["shell_lowest_distance_m"] = float(np.linalg.norm(eq.pose[:3] - bound.position))
+    family = int(tied.sum()) > 1 and row["lowest_position_unique"]
     row |= _releases(robot, lengths, eq, tied, np.random.default_rng(release_seed), settings,
-                     settler)
+                     settler, family=family)
     return row
 
 
 def _releases(robot: Robot, lengths: FloatArray, eq: statics.EquilibriumResult,
               tied: NDArray[np.bool_], rng: np.random.Generator, settings: UniquenessSettings,
-              settler: Any | None) -> dict[str, Any]:
+              settler: Any | None, family: bool = False) -> dict[str, Any]:
     """Release the simulated EE from random poses; where does it come to rest?
 
     ``tied`` ``(k,)`` marks the minima tied in height with the lowest (within the statics
@@ -158,6 +159,13 @@ def _releases(robot: Robot, lengths: FloatArray, eq: statics.EquilibriumResult,
     tied minima the solver lists first is decided by noise-level height differences (1e-14 m),
     so counting only the first would let a 1e-12 change of an input move releases between
     "at the lowest" and "at another minimum".
+
+    ``family``: the tied minima share the lowest COM (the EE turns about it without raising
+    it): they are points the starts happened to stop at on one continuous family of rest
+    poses, so how many there are and where depends on noise (measured: 6 or 5 with one or
+    two BLAS threads). A rest is then at the lowest when its COM is (potential energy is the
+    COM's height), and the near-tie test uses the COM distance, not the distance to the
+    nearest sampled member of the family.
     """
     out: dict[str, Any] = {"n_releases": 0, "n_release_converged": 0, "n_release_at_lowest": 0,
                            "n_release_at_lowest_position": 0, "n_release_at_other_minimum": 0,
@@ -177,12 +185,14 @@ def _releases(robot: Robot, lengths: FloatArray, eq: statics.EquilibriumResult,
         distances.append(float(d[tied].min()))
         com_distances.append(float(np.linalg.norm(np.asarray(res.pose)[:3] - eq.pose[:3])))
         out["n_release_at_lowest_position"] += int(com_distances[-1] < settings.match_tol)
-        if distances[-1] < settings.match_tol:
+        at_lowest = com_distances[-1] if family else distances[-1]
+        other = d[~tied].min() if family and np.any(~tied) else (np.inf if family else d.min())
+        if at_lowest < settings.match_tol:
             out["n_release_at_lowest"] += 1
-        elif d.min() < settings.match_tol:
+        elif other < settings.match_tol:
             out["n_release_at_other_minimum"] += 1
-        # Each of the three classifications above compares a distance with match_tol.
-        ratios = np.array([d.min(), distances[-1], com_distances[-1]]) / settings.match_tol
+        # Each of the classifications above compares a distance with match_tol.
+        ratios = np.array([other, at_lowest, com_distances[-1]]) / settings.match_tol
         margin = settings.match_margin
         out["n_release_near_match_tol"] += int(np.any((ratios > 1 / margin) & (ratios < margin)))
     if distances:
