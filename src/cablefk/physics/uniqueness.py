@@ -121,7 +121,6 @@ def study_length_set(robot: Robot, lengths: ArrayLike, seed: np.random.SeedSeque
     row["n_minima_in_workspace"] = int(inside.sum())
     row["lowest_in_workspace"] = bool(inside[0]) if len(inside) else False
     row["n_taut"] = int(eq.taut.sum())
-    row["basin_share_lowest"] = (eq.minima_counts[0] / eq.n_converged) if eq.n_converged else 0.0
     row["height_gap_m"] = (eq.minima[1, 2] - eq.minima[0, 2]) if eq.n_local_minima > 1 \
         else np.nan
     # Minima tied in height with the lowest may still share its COM (the EE turning about a
@@ -129,6 +128,10 @@ def study_length_set(robot: Robot, lengths: ArrayLike, seed: np.random.SeedSeque
     # then unique although the pose is not.
     tied = eq.minima[:, 2] - eq.minima[0, 2] <= params.minima_height_tol if eq.n_local_minima \
         else np.zeros(0, bool)
+    # A start "ends at the lowest" when it ends at any minimum tied with it: which of tied
+    # minima sorts first is floating-point noise (another CPU sorts them the other way).
+    row["basin_share_lowest"] = (float(eq.minima_counts[tied].sum()) / eq.n_converged
+                                 if eq.n_converged else 0.0)
     spread = np.linalg.norm(eq.minima[tied, :3] - eq.minima[0, :3], axis=1)
     row["lowest_position_unique"] = bool(eq.n_local_minima) and bool(
         np.all(spread < params.minima_tol))
@@ -140,14 +143,15 @@ def study_length_set(robot: Robot, lengths: ArrayLike, seed: np.random.SeedSeque
     bound = statics.outer_ball_lowest_point(robot, lengths, tensions=False)
     row["shell_lowest_gap_m"] = float(eq.pose[2] - bound.position[2])
     row["shell_lowest_distance_m"] = float(np.linalg.norm(eq.pose[:3] - bound.position))
+    family = int(tied.sum()) > 1 and row["lowest_position_unique"]
     row |= _releases(robot, lengths, eq, tied, np.random.default_rng(release_seed), settings,
-                     settler)
+                     settler, family=family)
     return row
 
 
 def _releases(robot: Robot, lengths: FloatArray, eq: statics.EquilibriumResult,
               tied: NDArray[np.bool_], rng: np.random.Generator, settings: UniquenessSettings,
-              settler: Any | None) -> dict[str, Any]:
+              settler: Any | None, family: bool = False) -> dict[str, Any]:
     """Release the simulated EE from random poses; where does it come to rest?
 
     ``tied`` ``(k,)`` marks the minima tied in height with the lowest (within the statics
@@ -155,6 +159,13 @@ def _releases(robot: Robot, lengths: FloatArray, eq: statics.EquilibriumResult,
     tied minima the solver lists first is decided by noise-level height differences (1e-14 m),
     so counting only the first would let a 1e-12 change of an input move releases between
     "at the lowest" and "at another minimum".
+
+    ``family``: the tied minima share the lowest COM (the EE turns about it without raising
+    it): they are points the starts happened to stop at on one continuous family of rest
+    poses, so how many there are and where depends on noise (measured: 6 or 5 with one or
+    two BLAS threads). A rest is then at the lowest when its COM is (potential energy is the
+    COM's height), and the near-tie test uses the COM distance, not the distance to the
+    nearest sampled member of the family.
     """
     out: dict[str, Any] = {"n_releases": 0, "n_release_converged": 0, "n_release_at_lowest": 0,
                            "n_release_at_lowest_position": 0, "n_release_at_other_minimum": 0,
@@ -174,12 +185,14 @@ def _releases(robot: Robot, lengths: FloatArray, eq: statics.EquilibriumResult,
         distances.append(float(d[tied].min()))
         com_distances.append(float(np.linalg.norm(np.asarray(res.pose)[:3] - eq.pose[:3])))
         out["n_release_at_lowest_position"] += int(com_distances[-1] < settings.match_tol)
-        if distances[-1] < settings.match_tol:
+        at_lowest = com_distances[-1] if family else distances[-1]
+        other = d[~tied].min() if family and np.any(~tied) else (np.inf if family else d.min())
+        if at_lowest < settings.match_tol:
             out["n_release_at_lowest"] += 1
-        elif d.min() < settings.match_tol:
+        elif other < settings.match_tol:
             out["n_release_at_other_minimum"] += 1
-        # Each of the three classifications above compares a distance with match_tol.
-        ratios = np.array([d.min(), distances[-1], com_distances[-1]]) / settings.match_tol
+        # Each of the classifications above compares a distance with match_tol.
+        ratios = np.array([other, at_lowest, com_distances[-1]]) / settings.match_tol
         margin = settings.match_margin
         out["n_release_near_match_tol"] += int(np.any((ratios > 1 / margin) & (ratios < margin)))
     if distances:
@@ -251,7 +264,11 @@ def summarise_uniqueness(table: pd.DataFrame, settings: UniquenessSettings) -> p
     multi = ok[ok["n_local_minima"] > 1]
     rel = int(table["n_releases"].sum())
     conv = int(table["n_release_converged"].sum())
-    gaps_mm = 1e3 * multi["height_gap_m"]
+    # The gap of a second minimum tied with the lowest (within the height tolerance) is solver
+    # noise (1e-11 m): such a gap is reported as a tie, 0, not as its noise digits.
+    tied = multi["n_tied_lowest"] > 1
+    gaps_mm = 1e3 * multi["height_gap_m"].where(~tied, 0.0)
+    untied_mm = 1e3 * multi.loc[~tied, "height_gap_m"]
 
     def mean_or_nan(values: pd.Series, scale: float = 1.0) -> float:
         return scale * float(values.mean()) if len(values) else np.nan
@@ -273,11 +290,14 @@ def summarise_uniqueness(table: pd.DataFrame, settings: UniquenessSettings) -> p
          int(ok["lowest_position_unique"].sum()), len(ok)),
         ("sets_tied_lowest", "sets whose lowest minimum is a near-tie (another within the "
          "height tolerance)", int((ok["n_tied_lowest"] > 1).sum()), len(ok)),
-        ("median_gap_mm", "median height gap to the second minimum, mm",
-         float(np.median(gaps_mm)) if len(multi) else np.nan, None),
-        ("smallest_gap_mm", "smallest height gap to the second minimum, mm",
+        ("median_gap_mm", "median height gap to the second minimum (0: a tie, within the "
+         "height tolerance), mm", float(np.median(gaps_mm)) if len(multi) else np.nan, None),
+        ("smallest_gap_mm", "smallest height gap to the second minimum (0: a tie), mm",
          float(gaps_mm.min()) if len(multi) else np.nan, None),
-        ("basin_share_lowest_pct", "mean share of starts ending at the lowest minimum, %",
+        ("smallest_untied_gap_mm", "smallest height gap to a second minimum that is not a tie, "
+         "mm", float(untied_mm.min()) if len(untied_mm) else np.nan, None),
+        ("basin_share_lowest_pct", "mean share of starts ending at the lowest minimum (or one "
+         "tied with it), %",
          mean_or_nan(ok["basin_share_lowest"], 100.0), None),
         ("shell_lowest_gap_median_mm", "median height of the rest COM above the lowest point "
          "of the outer shells (eq. 6), mm", float(1e3 * ok["shell_lowest_gap_m"].median())

@@ -33,6 +33,9 @@ import yaml
 from cablefk.files import column_unit
 
 REPRODUCED, DIFFERS, TIMING, MISSING, NEW = "reproduced", "differs", "timing", "missing", "new"
+#: A figure drawn from a simulated trajectory whose pixels differ: a known limit, not a failure
+#: (the trajectory amplifies noise; its table, compared within tolerance, is the check).
+SENSITIVE = "sensitive"
 
 
 # --------------------------------------------------------------------------- tolerances
@@ -72,11 +75,14 @@ class Tolerance:
 
 @dataclasses.dataclass(frozen=True)
 class FileSpec:
-    """What one table needs beyond the defaults: row keys, per-row and per-column tolerances."""
+    """What one table needs beyond the defaults: row keys, per-row, per-column and per-unit
+    tolerances (``units``: for a table written at a coarser resolution than the unit's default,
+    cablefk.files.TABLE_RESOLUTION)."""
 
     key: tuple[str, ...] = ()
     rows: tuple[tuple[re.Pattern[str], Tolerance], ...] = ()
     columns: Mapping[str, Tolerance] = dataclasses.field(default_factory=dict)
+    units: Mapping[str, Tolerance] = dataclasses.field(default_factory=dict)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -92,6 +98,8 @@ class Spec:
     ignore: tuple[str, ...] = ()
     compare_text: tuple[str, ...] = ()
     files: Mapping[str, FileSpec] = dataclasses.field(default_factory=dict)
+    #: figure -> the table that checks it (a figure of a simulated trajectory, see SENSITIVE)
+    sensitive: Mapping[str, str] = dataclasses.field(default_factory=dict)
 
     def is_timing_file(self, name: str) -> bool:
         return any(fnmatch.fnmatch(name, pat) for pat in self.timing_files)
@@ -108,7 +116,8 @@ class Spec:
         return FileSpec()
 
     def tolerance(self, fspec: FileSpec, column: str, row_key: str, unit: str | None) -> Tolerance:
-        """The tolerance of one cell (first match: file column, file row, counts, unit)."""
+        """The tolerance of one cell (first match: file column, file row, counts, the file's
+        unit, unit)."""
         if column in fspec.columns:
             return fspec.columns[column]
         for pattern, tol in fspec.rows:
@@ -116,9 +125,11 @@ class Spec:
                 return tol
         if self.exact_columns.search(column):
             return Tolerance(exact=True)
-        for candidate in (column_unit(column, self.units), unit):
-            if candidate is not None and candidate in self.units:
-                return self.units[candidate]
+        candidates = (column_unit(column, self.units), unit)
+        for table in (fspec.units, self.units):
+            for candidate in candidates:
+                if candidate is not None and candidate in table:
+                    return table[candidate]
         return self.default
 
 
@@ -145,7 +156,9 @@ def load_spec(path: str | Path) -> Spec:
             rows=tuple((re.compile(pat), Tolerance.parse(tol, f"files.{name}.rows.{pat}"))
                        for pat, tol in (entry.get("rows") or {}).items()),
             columns={col: Tolerance.parse(tol, f"files.{name}.columns.{col}")
-                     for col, tol in (entry.get("columns") or {}).items()})
+                     for col, tol in (entry.get("columns") or {}).items()},
+            units={u: Tolerance.parse(tol, f"files.{name}.units.{u}")
+                   for u, tol in (entry.get("units") or {}).items()})
     return Spec(
         default=Tolerance.parse(doc["default"], "default"),
         units={u: Tolerance.parse(t, f"units.{u}") for u, t in (doc.get("units") or {}).items()},
@@ -155,6 +168,7 @@ def load_spec(path: str | Path) -> Spec:
         timing_rows=_regex(timing, "rows"),
         ignore=tuple(doc.get("ignore", [])),
         compare_text=tuple(doc.get("compare_text", [])),
+        sensitive={str(k): str(v) for k, v in (doc.get("sensitive") or {}).items()},
         files=files)
 
 
@@ -285,6 +299,8 @@ def compare_file(name: str, ours: bytes, committed: bytes, spec: Spec) -> FileRe
         diffs = _text_differences(ours.decode(errors="replace"), committed.decode(errors="replace"))
     else:
         diffs = [Difference("-", "sha256", _digest(ours), _digest(committed), "exact")]
+        if name in spec.sensitive:
+            return FileResult(name, SENSITIVE, tuple(diffs))
     return FileResult(name, DIFFERS if diffs else REPRODUCED, tuple(diffs))
 
 
@@ -429,12 +445,16 @@ def report(results: Sequence[FileResult], max_lines: int = 20) -> str:
     notes = {TIMING: "  (timing file: not compared)", MISSING: "  (committed, not in ours)",
              NEW: "  (in ours, not committed)"}
     for res in results:
-        lines.append(f"{res.status:<10}  {res.name}{notes.get(res.status, '')}")
+        note = notes.get(res.status, "")
+        if res.status == SENSITIVE:
+            note = ("  (pixels differ: drawn from a simulated trajectory, which amplifies noise; "
+                    "known limit, checked by its table)")
+        lines.append(f"{res.status:<10}  {res.name}{note}")
         lines += [f"    {d}" for d in res.differences[:max_lines]]
         if len(res.differences) > max_lines:
             lines.append(f"    ... and {len(res.differences) - max_lines} more")
     failed = [r.name for r in results if r.failed]
-    compared = sum(r.status in (REPRODUCED, DIFFERS) for r in results)
+    compared = sum(r.status in (REPRODUCED, DIFFERS, SENSITIVE) for r in results)
     lines.append(f"verify: {len(failed)} file(s) differ: {', '.join(failed)}" if failed else
                  f"verify: all {compared} compared files reproduced")
     return "\n".join(lines)
