@@ -70,7 +70,8 @@ def main(sm) -> None:
     {count} cases per domain from commanded test positions (seeded), solved by the controller's
     FK model `{model.label}` (results/fk_model.json): `learned` is FKModel.predict, `exact`
     FKModel.solve (cablefk.learn.exact: the estimate refined by damped Newton on the KKT
-    conditions of eq. 5 from three starts, the lowest strict minimum kept). Reference: eq. 5
+    conditions of eq. 5 from the estimate and the settler's level start, and from four tilted
+    starts where those two disagree; the lowest strict minimum kept). Reference: eq. 5
     multi-start SLSQP ({params.starts} starts, cablefk.physics.statics.lowest_equilibrium).
     Shares in % of the domain; `agree_1um_pct`: exact or neutral answers within 1 um of the
     reference, in % of the cases the reference solved; `wrong_over_0p1mm`: answers marked exact or
