@@ -308,9 +308,34 @@ static void initial_tensions(const Setup *S, double g[][6], const int *taut, dou
     memcpy(lam, y, n * sizeof(double));
 }
 
+/* A refined start (the Newton and active-set part of kkt.refine, max_shift = inf): kkt says
+ * whether a KKT point was reached; c, R, lam, active hold it; tested, ok, strict the
+ * second-order test, run lazily (accepted). */
+typedef struct {
+    double c[3], R[3][3], lam[MAXN];
+    int active[MAXN], kkt, tested, ok, strict;
+} Refined;
+
+/* Closer than this (m, rad) to a KKT point already found, with the same active set, an
+ * iterate is deep inside that point's region of quadratic convergence: Newton would end
+ * there, so it takes that point at once (the settler's start, which mostly reaches the
+ * estimate's minimum, saves its last iterations). */
+#define SNAP_C 1e-6
+#define SNAP_W 1e-5
+
+static double rotation_between(double A[3][3], double B[3][3]);
+
+static int snaps_to(const Refined *t, int n, const double *c, double R[3][3], const int *taut) {
+    if (t == NULL || !t->kkt) return 0;
+    for (int i = 0; i < n; i++) if (taut[i] != t->active[i]) return 0;
+    double d = 0;
+    for (int j = 0; j < 3; j++) d += (c[j] - t->c[j]) * (c[j] - t->c[j]);
+    return d <= SNAP_C * SNAP_C && rotation_between(t->R, R) <= SNAP_W;
+}
+
 /* Newton on the KKT system for a fixed active set; returns 1 when converged. */
 static int newton(const Setup *S, double *c, double R[3][3], const double *L, const int *taut,
-                  double *lam, int iters) {
+                  double *lam, int iters, const Refined *target) {
     int n = S->n, k = 6 + n;
     double r[MAXN][3], u[MAXN][3], rho[MAXN], g[MAXN][6], Lmax = 0;
     for (int i = 0; i < n; i++) Lmax = fabs(L[i]) > Lmax ? fabs(L[i]) : Lmax;
@@ -320,6 +345,12 @@ static int newton(const Setup *S, double *c, double R[3][3], const double *L, co
     initial_tensions(S, g, taut, lam);
     for (int it = 0; it <= iters; it++) {
         if (it > 0) {  /* the first pass uses the terms of the start, computed above */
+            if (snaps_to(target, n, c, R, taut)) {
+                memcpy(c, target->c, 3 * sizeof(double));
+                memcpy(R, target->R, 9 * sizeof(double));
+                memcpy(lam, target->lam, n * sizeof(double));
+                return 1;
+            }
             cable_terms(S, c, R, r, u, rho);
             wrench_rows(n, r, u, g);
         }
@@ -427,15 +458,11 @@ static void second_order(const Setup *S, const double *c, double R[3][3], const 
     *strict = ev[0] > 1e-6 * big;
 }
 
-/* The Newton and active-set part of kkt.refine for one start (max_shift = inf); kkt says
- * whether a KKT point was reached; c, R, lam, active hold it. */
-typedef struct {
-    double c[3], R[3][3], lam[MAXN];
-    int active[MAXN], kkt, tested, ok, strict;
-} Refined;
+/* The Newton and active-set part of kkt.refine for one start (max_shift = inf): see
+ * Refined (above newton). */
 
 static void refine_kkt(const Setup *S, const double *p0, const double *L, const int *guess,
-                       int iters, Refined *out) {
+                       int iters, const Refined *target, Refined *out) {
     int n = S->n, todo = 1;
     double R0[3][3], tol_t = 1e-9 * S->weight;
     rot_from_angles(p0 + 3, R0);
@@ -450,7 +477,7 @@ static void refine_kkt(const Setup *S, const double *p0, const double *L, const 
         int *active = out->active;
         memcpy(c, p0, 3 * sizeof(double));
         memcpy(R, R0, sizeof(R0));
-        int nok = newton(S, c, R, L, active, lam, iters);
+        int nok = newton(S, c, R, L, active, lam, iters, target);
         cable_terms(S, c, R, r, u, rho);
         int drop = -1, add = -1;
         for (int i = 0; i < n; i++) {
@@ -553,13 +580,15 @@ static void consider(int n, double C[][3], const double *rad, const double *p, d
 }
 
 /* balls.lowest_point_in_balls for one sample: ball bottoms, circle bottoms, three-sphere
- * points, the lowest one inside every ball (same candidate order, first lowest wins). */
-static int lowest_in_balls(int n, double C[][3], const double *rad, double *best) {
+ * points, the lowest one inside every ball (same candidate order, first lowest wins); with
+ * any, the first candidate inside every ball (only whether the balls meet is asked). */
+static int lowest_in_balls(int n, double C[][3], const double *rad, double *best, int any) {
     int found = 0;
     double p[3];
     for (int i = 0; i < n; i++) {
         p[0] = C[i][0]; p[1] = C[i][1]; p[2] = C[i][2] - rad[i];
         consider(n, C, rad, p, best, &found);
+        if (any && found) return 1;
     }
     for (int i = 0; i < n; i++)
         for (int j = i + 1; j < n; j++) {
@@ -579,6 +608,7 @@ static int lowest_in_balls(int n, double C[][3], const double *rad, double *best
             }
             for (int k = 0; k < 3; k++) p[k] = C[i][k] + a * nr[k] + rho * down[k];
             consider(n, C, rad, p, best, &found);
+            if (any && found) return 1;
         }
     /* three-sphere points: every "+" point first, then every "-" point, as numpy */
     for (int sign = 1; sign >= -1; sign -= 2)
@@ -601,6 +631,7 @@ static int lowest_in_balls(int n, double C[][3], const double *rad, double *best
                     for (int k = 0; k < 3; k++)
                         p[k] = C[i][k] + x * ex[k] + y * ey[k] + sign * z * ez[k];
                     consider(n, C, rad, p, best, &found);
+                    if (any && found) return 1;
                 }
     return found;
 }
@@ -707,7 +738,7 @@ static int solve_one(const Setup *S, const double *L, const double *est, double 
     for (int j = 0; j < 6; j++) pose[j] = NAN;
     for (int i = 0; i < n; i++) { ten[i] = NAN; taut[i] = 0; }
     *res = NAN;
-    if (!lowest_in_balls(n, C, rad, pt)) return 2;
+    if (!lowest_in_balls(n, C, rad, pt, 1)) return 2;  /* any point will do */
     double e[6], starts[MAXSTARTS + 3][6];
     for (int j = 0; j < 6; j++) e[j] = isfinite(est[j]) ? est[j] : 0.0;
     int k = 0;
@@ -716,7 +747,7 @@ static int solve_one(const Setup *S, const double *L, const double *est, double 
         for (int j = 0; j < 3; j++) C[i][j] = S->a[i][j] - S->b[i][j];
         rad[i] = L[i];
     }
-    int has = lowest_in_balls(n, C, rad, pt);
+    int has = lowest_in_balls(n, C, rad, pt, 0);
     for (int j = 0; j < 3; j++) starts[k][j] = has ? pt[j] : e[j];
     starts[k][3] = starts[k][4] = starts[k][5] = 0.0;
     k++;
@@ -732,13 +763,13 @@ static int solve_one(const Setup *S, const double *L, const double *est, double 
     taut_guess(S, starts[0], L, guess);
     taut_guess(S, starts[1], L, settler);
     for (int i = 0; i < n; i++) all[i] = 1;
-    refine_kkt(S, starts[0], L, guess, S->iters, &f[0]);
-    refine_kkt(S, starts[1], L, settler, S->iters, &f[1]);
+    refine_kkt(S, starts[0], L, guess, S->iters, NULL, &f[0]);
+    refine_kkt(S, starts[1], L, settler, S->iters, &f[0], &f[1]);
     order[0] = 0;
     order[1] = 1;
     if (!corroborated(S, f, e)) {  /* else the guards would only confirm it */
         for (int s = 2; s < k; s++) {
-            refine_kkt(S, starts[s], L, all, S->guard_iters, &f[s]);
+            refine_kkt(S, starts[s], L, all, S->guard_iters, NULL, &f[s]);
             order[s] = s;
         }
     } else {
@@ -749,8 +780,8 @@ static int solve_one(const Setup *S, const double *L, const double *est, double 
         /* No start reached a minimum: the estimate's and the settler's starts once more with
          * retry_iters Newton iterations (slow convergence near a singular KKT matrix), as
          * exact._refine_lowest; then Python's SLSQP safety net. */
-        refine_kkt(S, starts[0], L, guess, S->retry_iters, &f[0]);
-        refine_kkt(S, starts[1], L, settler, S->retry_iters, &f[1]);
+        refine_kkt(S, starts[0], L, guess, S->retry_iters, NULL, &f[0]);
+        refine_kkt(S, starts[1], L, settler, S->retry_iters, &f[0], &f[1]);
         for (int s = 0; s < k; s++) order[s] = s;
         zbest = lowest_accepted(S, f, order, k);
     }
