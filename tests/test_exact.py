@@ -316,11 +316,11 @@ def test_no_pose_fits_never_claims_a_reachable_length_set(name):
     assert no_pose_fits(robot, 0.2 * L).all()
 
 
-def test_rotation_vectors_to_matrices_is_rodrigues():
+def test_rotation_vectors_of_the_covering_map_to_their_matrices():
     from scipy.spatial.transform import Rotation
 
-    from cablefk.physics.balls import _rotations
+    from cablefk.physics.kkt import _expm_so3  # what no_pose_fits turns its cubes' centres with
 
     w = np.random.default_rng(0).normal(size=(40, 3)) * 2
     w[0] = 0.0
-    np.testing.assert_allclose(_rotations(w), Rotation.from_rotvec(w).as_matrix(), atol=1e-12)
+    np.testing.assert_allclose(_expm_so3(w), Rotation.from_rotvec(w).as_matrix(), atol=1e-12)

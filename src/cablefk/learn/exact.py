@@ -178,30 +178,29 @@ def _refine_lowest(robot: Robot, L: FloatArray, starts: FloatArray) -> tuple[NDA
     """
     k, m, _ = starts.shape
     n = L.shape[1]
+
+    def refine(poses: FloatArray, lengths: FloatArray, taut: NDArray, iters: int) -> tuple:
+        return kkt.refine(robot, poses, lengths, taut, max_shift=np.inf, max_shift_deg=np.inf,
+                          step_limit=STEP_LIMIT, iters=iters, rounds=ROUNDS)
+
     def run(first: int, rows: NDArray | slice, iters: int) -> tuple:
-        taut = taut_guess(robot, starts[first, rows], L[rows])
-        return kkt.refine(robot, starts[first, rows], L[rows], taut, max_shift=np.inf,
-                          max_shift_deg=np.inf, step_limit=STEP_LIMIT, iters=iters,
-                          rounds=ROUNDS)
+        poses = starts[first, rows]
+        return refine(poses, L[rows], taut_guess(robot, poses, L[rows]), iters)
 
     every = slice(None)
     parts = [run(0, every, ITERS)]
     if k > 1:
         parts.append(run(1, every, ITERS))
     if k > 2:
-        guard = ~_corroborated(parts[0], parts[1], starts[0])
-        tilted = starts[2:, guard]
-        g = int(guard.sum())
-        out = kkt.refine(robot, tilted.reshape(-1, 6), np.tile(L[guard], (k - 2, 1)),
-                         np.ones(((k - 2) * g, n), dtype=bool), max_shift=np.inf,
-                         max_shift_deg=np.inf, step_limit=STEP_LIMIT, iters=GUARD_ITERS,
-                         rounds=ROUNDS)
-        # Samples whose estimate is corroborated skip the guards: those rows are not ok.
-        full = [np.zeros((k - 2, m) + np.shape(a)[1:], dtype=np.asarray(a).dtype)
-                for a in out]
+        guard = np.flatnonzero(~_corroborated(parts[0], parts[1], starts[0]))
+        out = refine(starts[2:, guard].reshape(-1, 6), np.tile(L[guard], (k - 2, 1)),
+                     np.ones(((k - 2) * len(guard), n), dtype=bool), GUARD_ITERS)
+        # Rows of the (k - 2) * m guard layout that ran; the others (corroborated) are not ok.
+        ran = (np.arange(k - 2)[:, None] * m + guard).ravel()
+        full = tuple(np.zeros(((k - 2) * m,) + a.shape[1:], dtype=a.dtype) for a in out)
         for arr, part in zip(full, out, strict=True):
-            arr[:, guard] = np.asarray(part).reshape((k - 2, g) + np.shape(part)[1:])
-        parts.append(tuple(a.reshape((k - 2) * m, *a.shape[2:]) for a in full))
+            arr[ran] = part
+        parts.append(full)
     refined, ten, taut, ok, neutral = (np.concatenate(a) for a in zip(*parts, strict=True))
     best, found = _lowest(refined.reshape(k, m, 6), ok.reshape(k, m))
     lost = np.flatnonzero(~found)
@@ -535,9 +534,8 @@ def solve(model, lengths: ArrayLike, threads: int | None = None) -> FKSolution:
     L = check_lengths(lengths, model.robot.n_cables, "lengths", max_ndim=2)
     if L.ndim == 1 and BACKEND == "c":
         one = _solve_one_c(model, np.ascontiguousarray(L, dtype=float))
-        if one is None:  # check_lengths passed it, so this cannot happen
-            raise ValueError("lengths: expected finite positive cable lengths (m)")
-        return one
+        if one is not None:
+            return one
     if L.ndim == 1:
         estimate = model.predict(L)[None]
         out = _solve_numpy(model.robot, L[None], estimate)

@@ -755,8 +755,7 @@ static int solve_one(const Setup *S, const double *L, const double *est, double 
         memcpy(starts[k], e, 3 * sizeof(double));
         memcpy(starts[k] + 3, S->tilt[t], 3 * sizeof(double));
     }
-    /* The lowest accepted minimum, ties to the earlier start (as _lowest): the second-order
-     * test runs lazily, lowest KKT point first, so most starts never need it. */
+    /* Refined starts; the answer is the lowest accepted one (lowest_accepted). */
     Refined f[MAXSTARTS + 3];
     int order[MAXSTARTS + 3];
     int guess[MAXN], settler[MAXN], all[MAXN];

@@ -151,16 +151,17 @@ def no_pose_fits(robot: Robot, lengths: ArrayLike, max_cells: int = 20_000,
     half-diagonal of ``min_radius`` rad.
 
     Args:
-        robot: the robot; lengths: ``(n,)`` or ``(m, n)`` cable lengths, m.
+        robot: the robot; lengths: ``(n,)`` or ``(m, n)`` cable lengths, m (one set gives a
+            ``(1,)`` answer).
         max_cells: most cubes tested per length set; min_radius: smallest cube, rad.
     """
     L = np.atleast_2d(np.asarray(lengths, dtype=float))
-    out = np.array([_no_pose_fits_one(robot, row, max_cells, min_radius) for row in L])
-    return out if np.ndim(lengths) > 1 else out[:1]
+    return np.array([_no_pose_fits_one(robot, row, max_cells, min_radius) for row in L])
 
 
 def _no_pose_fits_one(robot: Robot, L: FloatArray, max_cells: int, min_radius: float) -> bool:
     """:func:`no_pose_fits` of one ``(n,)`` length set."""
+    from cablefk.physics.kkt import _expm_so3  # the Rodrigues map of the Newton steps
     arm = np.linalg.norm(robot.attachments, axis=1)
     h = 2 * np.pi / 6
     axis = -np.pi + h * (np.arange(6) + 0.5)
@@ -174,7 +175,7 @@ def _no_pose_fits_one(robot: Robot, L: FloatArray, max_cells: int, min_radius: f
         tested += len(centres)
         if tested > max_cells or radius < min_radius:
             return False
-        rot = _rotations(centres)
+        rot = _expm_so3(centres)
         balls = robot.anchors[None] - np.einsum("kij,nj->kni", rot, robot.attachments)
         radii = np.broadcast_to(L + radius * arm + PROOF_MARGIN, balls.shape[:2])
         _, meet = lowest_point_in_balls(balls, radii)
@@ -183,14 +184,3 @@ def _no_pose_fits_one(robot: Robot, L: FloatArray, max_cells: int, min_radius: f
         centres = (centres[meet][:, None, :] + offsets[None]).reshape(-1, 3)
     return True
 
-
-def _rotations(w: FloatArray) -> FloatArray:
-    """``(k, 3, 3)`` rotation matrices of ``(k, 3)`` rotation vectors (Rodrigues), rad."""
-    theta = np.linalg.norm(w, axis=1)
-    k = np.zeros((len(w), 3, 3))
-    k[:, 0, 1], k[:, 0, 2], k[:, 1, 2] = -w[:, 2], w[:, 1], -w[:, 0]
-    k -= np.swapaxes(k, 1, 2)
-    safe = np.where(theta > 1e-12, theta, 1.0)
-    a = np.where(theta > 1e-12, np.sin(theta) / safe, 1.0)
-    b = np.where(theta > 1e-12, (1 - np.cos(theta)) / safe**2, 0.5)
-    return np.eye(3) + a[:, None, None] * k + b[:, None, None] * (k @ k)
