@@ -8,6 +8,7 @@ figures/ and reports/.
 from __future__ import annotations
 
 import hashlib
+import json
 import os
 import re
 import shutil
@@ -21,6 +22,7 @@ import pandas as pd
 import pytest
 import yaml
 
+from cablefk.determinism import pin
 from cablefk.report import verify
 
 from .conftest import REPO
@@ -121,6 +123,13 @@ def test_smoke_pipeline_builds_every_target(smoke_run):
     proc = subprocess.run([*snakemake_cmd(smoke_run)[:-2], "-n"], cwd=smoke_run,
                           capture_output=True, text=True, timeout=120)
     assert "Nothing to be done" in proc.stdout + proc.stderr
+
+
+@pytest.mark.slow
+def test_every_job_ran_with_the_kernel_pins(smoke_run):
+    """The Snakefile pins NumPy's and OpenBLAS's dispatch (cablefk.determinism) for its jobs."""
+    record = json.loads((smoke_run / "reports" / "provenance.json").read_text())
+    assert record["machine"]["kernel_pins"] == pin(dict(os.environ))
 
 
 @pytest.mark.slow

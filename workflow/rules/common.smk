@@ -16,6 +16,13 @@ if workflow.is_main_process:
 
     check_config(config)
 
+# The same floating-point kernels on every x86-64 CPU (cablefk.determinism): NumPy's and
+# OpenBLAS's run-time dispatch capped at AVX2, set here so that every job, local or on a
+# cluster (sbatch exports this environment), inherits it; a value the user set is kept.
+from cablefk.determinism import pin as _pin_kernels
+
+_pin_kernels()
+
 # Every stage's rules file appends its final outputs here; `rule all` requests them all.
 ALL_TARGETS = []
 

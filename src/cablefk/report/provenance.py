@@ -23,6 +23,7 @@ from typing import Any
 import pandas as pd
 
 from cablefk import files
+from cablefk.determinism import PINNED, cpuinfo_field
 
 PACKAGES = ("cablefk", "numpy", "scipy", "pandas", "pyarrow", "matplotlib", "mujoco", "cvxpy",
             "clarabel", "scikit-learn", "snakemake", "jsonschema", "pyyaml")
@@ -67,8 +68,11 @@ def machine() -> dict[str, Any]:
     mem = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES") if hasattr(os, "sysconf") \
         else None
     return {"platform": platform.platform(), "python": platform.python_version(),
-            "processor": platform.machine(), "cpus": os.cpu_count(),
-            "memory_gib": round(mem / 2**30, 1) if mem else None}
+            "processor": platform.machine(), "cpu_model": cpuinfo_field("model name"),
+            "cpus": os.cpu_count(),
+            "memory_gib": round(mem / 2**30, 1) if mem else None,
+            # The kernel pins this run's jobs saw (cablefk.determinism; empty: none).
+            "kernel_pins": {k: os.environ[k] for k in PINNED if k in os.environ}}
 
 
 def rule_wall_times(benchmark_files: Iterable[str | Path]) -> dict[str, dict[str, float]]:
