@@ -330,3 +330,22 @@ def test_training_region_and_scaled_end_effector():
     assert np.all(scaled_end_effector(robot, 0.0, 0.04).attachments == 0)
     with pytest.raises(ValueError, match="diameter"):
         scaled_end_effector(robot, -0.01, 0.04)
+
+
+def test_static_gap_is_the_distance_from_rest_and_nan_without_a_rest(any_robot):
+    """TrackingResult.static_gaps: zero where the EE hangs at rest, the offset where it does
+    not, NaN where the measured lengths admit no pose."""
+    from cablefk.learn.exact import solve_exact
+
+    centre = any_robot.anchors.mean(axis=0) - [0.0, 0.0, 0.15]
+    lengths = any_robot.ik(np.r_[centre, 0.0, 0.0, 0.0])
+    rest = solve_exact(any_robot, lengths, np.r_[centre, 0.0, 0.0, 0.0])["pose"][0]
+    moved = rest + [0.0, 0.002, 0.0, 0.0, 0.0, 0.0]
+    short = np.full(any_robot.n_cables, 1e-3)   # far too short for the EE to fit
+    rows = np.vstack([np.r_[rest, lengths], np.r_[moved, lengths], np.r_[rest, short]])
+    names = ["x", "y", "z", "alpha", "beta", "gamma"]
+    names += [f"lm{i + 1}" for i in range(any_robot.n_cables)]
+    gaps = TrackingResult(frame=pd.DataFrame(rows, columns=names)).static_gaps(any_robot)
+    assert gaps[0] == pytest.approx(0.0, abs=1e-9)
+    assert gaps[1] == pytest.approx(0.002, abs=1e-9)
+    assert np.isnan(gaps[2])

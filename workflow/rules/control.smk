@@ -45,6 +45,7 @@ rule tracking:
         cases=TRACKING_CASES,
         angle_limit_deg=config["angle_limit_deg"],
         control=config["control"],
+        robot=config["robot"],
     log:
         log_path("tracking"),
     benchmark:

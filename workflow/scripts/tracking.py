@@ -6,6 +6,7 @@ import pandas as pd
 from cablefk.control.loop import TrackingResult
 from cablefk.data.dataset import dataset_arrays
 from cablefk.files import rule_log, write_table
+from cablefk.model.robot import Robot
 
 FEEDBACK = {
     "closed_loop_fk": "FK model results/fk_model.json (the controller's)",
@@ -24,12 +25,14 @@ def main(sm) -> None:
     box = np.ptp(poses[:, :3], axis=0)
     extent = float(np.linalg.norm(box))
 
+    robot = Robot.from_config(sm.params.robot)
     rows = []
     for case, path in zip(sm.params.cases, sm.input.logs, strict=True):
         log = TrackingResult.from_parquet(path)
         est = log.estimate_errors
         rows.append({"case": case, **log.summary(extent),
                      "fk_max_error_mm": 1e3 * float(np.nanmax(est)) if est.size else np.nan,
+                     "static_gap_max_mm": _max_mm(log.static_gaps(robot)),
                      "paper_max_error_mm": float(published["tracking_max_error"]),
                      "paper_max_error_pct": float(published["tracking_max_error_pct"]),
                      "completed": log.completed, "stop_reason": log.reason,
@@ -49,7 +52,11 @@ def main(sm) -> None:
     estimate and the true position in the run; for `closed_loop_exact_fk` that estimate is the
     static equilibrium of the commanded lengths to 1e-6 mm, so its `fk_max_error_mm` is how far
     the moving EE is from rest at its lengths (its swing, and the cables' lag), which no static
-    FK can see and the true-position loop damps. `max_error_pct` is relative to the workspace
+    FK can see. `static_gap_max_mm`: that distance for every case, the largest over the run
+    between the true position and the rest position of the measured lengths (the lowest
+    equilibrium of eq. 5, ticks without one left out): the floor of the error of any static
+    FK on this run, however exact; the true-position loop, which tracks within its own limit,
+    has its EE as far from rest as the others. `max_error_pct` is relative to the workspace
     extent {extent * 1e3:.1f} mm: the diagonal of the box of every kept dataset position
     ({', '.join(f'{v * 1e3:.0f}' for v in box)} mm along x, y, z), the workspace the FK model was
     trained on. The paper's numbers (about
@@ -58,6 +65,12 @@ def main(sm) -> None:
     """
     write_table(table, sm.output.csv, title="Helix tracking error", notes=" ".join(notes.split()),
                 md_path=sm.output.md)
+
+
+def _max_mm(values: np.ndarray) -> float:
+    """Largest finite value in mm (NaN when there is none)."""
+    finite = values[np.isfinite(values)]
+    return 1e3 * float(finite.max()) if finite.size else float("nan")
 
 
 with rule_log(snakemake):  # noqa: F821

@@ -357,7 +357,6 @@ class TrackingResult:
         return {"completed": self.completed, "reason": self.reason,
                 "stop_time": self.stop_time, "stop_point": np.asarray(self.stop_point).tolist()}
 
-
     def to_parquet(self, path: Any) -> None:
         """Write the log (status in the Parquet metadata), atomically."""
         from cablefk.files import atomic_path
@@ -382,6 +381,26 @@ class TrackingResult:
     def estimate_errors(self) -> FloatArray:
         """Distance ``(m,)`` m between the estimated and the true position at each tick."""
         return _row_distances(self.frame, ["x_hat", "y_hat", "z_hat"], ["x", "y", "z"])
+
+    def static_gaps(self, robot: Robot) -> FloatArray:
+        """Distance ``(m,)`` m between the true position and the rest position of the measured
+        lengths at each tick: the lowest equilibrium of eq. 5 (:func:`cablefk.learn.exact.
+        solve_exact`, started from the true pose), NaN where that solve gives no position
+        (status ``infeasible`` or ``failed``).
+
+        This is how far the moving EE is from where it would hang at rest: the floor of the
+        error of any static FK fed with these lengths, however exact.
+        """
+        from cablefk.learn.exact import solve_exact
+
+        n = robot.n_cables
+        lengths = self.frame[[f"lm{i + 1}" for i in range(n)]].to_numpy()
+        true = self.frame[list(POSE_COLUMNS)].to_numpy()
+        if len(lengths) == 0:
+            return np.zeros(0)
+        sol = solve_exact(robot, lengths, true)
+        gaps = np.linalg.norm(sol["pose"][:, :3] - true[:, :3], axis=1)
+        return np.where(np.isin(sol["status"], ("exact", "neutral")), gaps, np.nan)
 
 
 def path_errors(frame: pd.DataFrame) -> FloatArray:
