@@ -43,10 +43,12 @@ def test_numpy_in_a_pinned_process_takes_no_avx512_path():
     env = dict(os.environ)
     pin(env)
     code = ("import json, numpy._core._multiarray_umath as m; "
-            "print(json.dumps(m.__cpu_features__))")
-    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
-                         check=True)
-    features = json.loads(out.stdout)
+            "print(json.dumps([m.__cpu_features__, m.__cpu_dispatch__]))")
+    # -W default: NumPy reports a name it cannot disable as an ImportWarning, hidden otherwise.
+    out = subprocess.run([sys.executable, "-W", "default", "-c", code], env=env,
+                         capture_output=True, text=True, check=True)
+    features, dispatch = json.loads(out.stdout)
     assert not features.get("X86_V4") and not features.get("AVX512_ICL")
-    assert "disable" not in out.stderr.lower(), out.stderr  # every pinned name is known
-
+    # Every pinned name is one NumPy dispatches to, so none is silently ignored.
+    assert set(PINNED["NPY_DISABLE_CPU_FEATURES"].split()) <= set(dispatch)
+    assert "cannot disable" not in out.stderr, out.stderr

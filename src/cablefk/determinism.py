@@ -82,4 +82,11 @@ def pin(environ: MutableMapping[str, str] | None = None,
     wanted = pinned_environment(cpu_flags() if flags is None else flags)
     for key, value in wanted.items():
         environ.setdefault(key, value)
+    return current_pins(environ)
+
+
+def current_pins(environ: MutableMapping[str, str] | None = None) -> dict[str, str]:
+    """The variables of :data:`PINNED` set in ``environ`` (default ``os.environ``), whoever
+    set them."""
+    environ = os.environ if environ is None else environ
     return {key: environ[key] for key in PINNED if key in environ}

@@ -29,9 +29,8 @@ def main(sm) -> None:
     rows = []
     for case, path in zip(sm.params.cases, sm.input.logs, strict=True):
         log = TrackingResult.from_parquet(path)
-        est = log.estimate_errors
         rows.append({"case": case, **log.summary(extent),
-                     "fk_max_error_mm": 1e3 * float(np.nanmax(est)) if est.size else np.nan,
+                     "fk_max_error_mm": _max_mm(log.estimate_errors),
                      "static_gap_max_mm": _max_mm(log.static_gaps(robot)),
                      "paper_max_error_mm": float(published["tracking_max_error"]),
                      "paper_max_error_pct": float(published["tracking_max_error_pct"]),

@@ -23,7 +23,7 @@ from typing import Any
 import pandas as pd
 
 from cablefk import files
-from cablefk.determinism import PINNED, cpuinfo_field
+from cablefk.determinism import cpuinfo_field, current_pins
 
 PACKAGES = ("cablefk", "numpy", "scipy", "pandas", "pyarrow", "matplotlib", "mujoco", "cvxpy",
             "clarabel", "scikit-learn", "snakemake", "jsonschema", "pyyaml")
@@ -72,7 +72,7 @@ def machine() -> dict[str, Any]:
             "cpus": os.cpu_count(),
             "memory_gib": round(mem / 2**30, 1) if mem else None,
             # The kernel pins this run's jobs saw (cablefk.determinism; empty: none).
-            "kernel_pins": {k: os.environ[k] for k in PINNED if k in os.environ}}
+            "kernel_pins": current_pins()}
 
 
 def rule_wall_times(benchmark_files: Iterable[str | Path]) -> dict[str, dict[str, float]]:
