@@ -128,7 +128,7 @@ offmanifold:            # FK model on lengths off the zero-angle IK manifold (wh
   train_noise_max_m: 0.01  # training samples: noise std per cable drawn per sample uniform in [0, this], m
   train_tilt_deg: 15.0  # training samples: commanded angles uniform in +-this before IK, deg
 
-exact_fk:               # exact FK report (rule fk_exact, cablefk.learn.exact): FKModel.solve against eq. 5 multi-start
+exact_fk:               # exact FK report (rule fk_exact, cablefk.physics.exact): FKModel.solve against eq. 5 multi-start
   cases_per_domain: 100 # commanded test positions per domain (on manifold; 2, 5, 10 mm off; tilted; infeasible), each also solved by eq. 5 multi-start (~0.1 s), count
 
 validation:             # convex check of every dataset sample (rule validation_equilibrium)

@@ -13,7 +13,7 @@ setup(ext_modules=[Extension(
     # -O3 and the OpenMP simd pragmas (no OpenMP runtime) vectorise the neuron loops; no
     # -ffast-math: the NaN checks and the rounding trick in fexp must hold.
     extra_compile_args=["-O3", "-std=gnu11", "-fno-math-errno", "-fno-trapping-math", "-fopenmp-simd"], optional=True),
-    # The exact FK refinement (cablefk.learn.exact): scalar code; -O3 without -ffast-math keeps
+    # The exact FK refinement (cablefk.physics.exact): scalar code; -O3 without -ffast-math keeps
     # IEEE arithmetic (no reassociation, no FMA contraction on baseline x86-64).
     Extension("cablefk.physics._exactfk", ["src/cablefk/physics/_exactfk.c"],
               include_dirs=[numpy.get_include()],

@@ -335,7 +335,7 @@ def test_training_region_and_scaled_end_effector():
 def test_static_gap_is_the_distance_from_rest_and_nan_without_a_rest(any_robot):
     """TrackingResult.static_gaps: zero where the EE hangs at rest, the offset where it does
     not, NaN where the measured lengths admit no pose."""
-    from cablefk.learn.exact import solve_exact
+    from cablefk.physics.exact import solve_exact
 
     centre = any_robot.anchors.mean(axis=0) - [0.0, 0.0, 0.15]
     lengths = any_robot.ik(np.r_[centre, 0.0, 0.0, 0.0])

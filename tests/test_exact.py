@@ -15,9 +15,9 @@ import pandas as pd
 import pytest
 
 from cablefk.data.offmanifold import DOMAINS, commanded_lengths, domain_lengths
-from cablefk.learn import exact
 from cablefk.learn.fk import FKModel
 from cablefk.model.robot import Robot
+from cablefk.physics import exact
 from cablefk.physics.statics import lowest_equilibrium
 from cablefk.report import exact_fk
 from tests.conftest import ROBOTS, paper_robot

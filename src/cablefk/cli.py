@@ -62,7 +62,7 @@ def pose_for(model_path: str, lengths: Sequence[float]) -> np.ndarray:
 
 
 def format_solution(sol, si: bool = False, as_json: bool = False) -> str:
-    """An exact FK answer (:class:`cablefk.learn.exact.FKSolution`): pose, status, tensions."""
+    """An exact FK answer (:class:`cablefk.physics.exact.FKSolution`): pose, status, tensions."""
     if as_json:
         def num(v: float) -> float | None:  # strict JSON has no NaN: null
             return float(v) if np.isfinite(v) else None

@@ -1,4 +1,4 @@
-# Exact FK (issue 11, cablefk.learn.exact): the controller's FK model refined to the lowest
+# Exact FK (issue 11, cablefk.physics.exact): the controller's FK model refined to the lowest
 # equilibrium of eq. 5, checked against the eq. 5 multi-start optimiser per domain and timed
 # side by side (reports/fk_exact.csv, reports/performance_exact_fk.csv), and our figure of it.
 

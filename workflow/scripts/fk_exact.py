@@ -14,8 +14,8 @@ from cablefk import streams
 from cablefk.data.dataset import row_mask
 from cablefk.data.offmanifold import DOMAINS, domain_lengths
 from cablefk.files import rule_log, write_parquet, write_table
-from cablefk.learn import exact
 from cablefk.learn.fk import FKModel
+from cablefk.physics import exact
 from cablefk.physics.statics import StaticsParams
 from cablefk.report import exact_fk
 
@@ -69,7 +69,7 @@ def main(sm) -> None:
     notes = f"""
     {count} cases per domain from commanded test positions (seeded), solved by the controller's
     FK model `{model.label}` (results/fk_model.json): `learned` is FKModel.predict, `exact`
-    FKModel.solve (cablefk.learn.exact: the estimate refined by damped Newton on the KKT
+    FKModel.solve (cablefk.physics.exact: the estimate refined by damped Newton on the KKT
     conditions of eq. 5 from the estimate and the settler's level start, and from four tilted
     starts where those two disagree; the lowest strict minimum kept). Reference: eq. 5
     multi-start SLSQP ({params.starts} starts, cablefk.physics.statics.lowest_equilibrium).

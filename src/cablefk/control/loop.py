@@ -384,14 +384,14 @@ class TrackingResult:
 
     def static_gaps(self, robot: Robot) -> FloatArray:
         """Distance ``(m,)`` m between the true position and the rest position of the measured
-        lengths at each tick: the lowest equilibrium of eq. 5 (:func:`cablefk.learn.exact.
+        lengths at each tick: the lowest equilibrium of eq. 5 (:func:`cablefk.physics.exact.
         solve_exact`, started from the true pose), NaN where that solve gives no position
         (status ``infeasible`` or ``failed``).
 
         This is how far the moving EE is from where it would hang at rest: the floor of the
         error of any static FK fed with these lengths, however exact.
         """
-        from cablefk.learn.exact import solve_exact
+        from cablefk.physics.exact import solve_exact
 
         n = robot.n_cables
         lengths = self.frame[[f"lm{i + 1}" for i in range(n)]].to_numpy()

@@ -263,9 +263,9 @@ class FKModel:
     def solve(self, L: ArrayLike, threads: int | None = None) -> Any:
         """Exact FK: :meth:`predict` refined to the lowest equilibrium of eq. 5.
 
-        Returns a :class:`cablefk.learn.exact.FKSolution` (pose, tensions, taut cables,
+        Returns a :class:`cablefk.physics.exact.FKSolution` (pose, tensions, taut cables,
         residual and a status ``"exact"``, ``"neutral"``, ``"infeasible"`` or ``"failed"``);
-        see :mod:`cablefk.learn.exact` for what each status guarantees.
+        see :mod:`cablefk.physics.exact` for what each status guarantees.
         """
         return _exact_module().solve(self, L, threads)
 

@@ -1,8 +1,8 @@
 /*
- * cablefk.physics._exactfk: the exact FK refinement of cablefk.learn.exact in C, one sample
+ * cablefk.physics._exactfk: the exact FK refinement of cablefk.physics.exact in C, one sample
  * at a time (a batch loops over samples without the GIL).
  *
- * It computes what the numpy path computes (cablefk.learn.exact.solve_exact without its SLSQP
+ * It computes what the numpy path computes (cablefk.physics.exact.solve_exact without its SLSQP
  * safety net, cablefk.physics.kkt.refine, cablefk.physics.balls.lowest_point_in_balls), in
  * the same order with the same tolerances:
  *
@@ -965,12 +965,12 @@ static PyObject *py_solve_one(PyObject *self, PyObject *args) {
 
 static PyMethodDef methods[] = {
     {"make_setup", py_make_setup, METH_VARARGS, "Robot and solver constants (a capsule)."},
-    {"solve", py_solve, METH_VARARGS, "Exact FK of a batch (see cablefk.learn.exact)."},
+    {"solve", py_solve, METH_VARARGS, "Exact FK of a batch (see cablefk.physics.exact)."},
     {"solve_one", py_solve_one, METH_VARARGS, "Exact FK of one length set."},
     {NULL, NULL, 0, NULL}};
 
 static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_exactfk",
-                                    "Exact FK refinement in C (cablefk.learn.exact).", -1,
+                                    "Exact FK refinement in C (cablefk.physics.exact).", -1,
                                     methods};
 
 PyMODINIT_FUNC PyInit__exactfk(void) {

@@ -200,7 +200,7 @@ def refine(robot: Robot, poses: ArrayLike, lengths: ArrayLike, taut: ArrayLike,
             ``SimParams.refine_max_shift``).
         max_shift_deg: largest accepted rotation, deg (``SimParams.refine_max_shift_deg``).
         step_limit: optional ``(m, rad)`` cap on each Newton step (damped Newton, for
-            starts millimetres and degrees away; :mod:`cablefk.learn.exact`); None: full steps.
+            starts millimetres and degrees away; :mod:`cablefk.physics.exact`); None: full steps.
         iters: Newton iterations per active set; rounds: active-set rounds.
 
     Returns:

@@ -511,6 +511,12 @@ class EquilibriumResult:
     status: str
     seconds: float
 
+    @property
+    def solved(self) -> bool:
+        """An optimal pose was found (the lowest of the starts; one member of the family of
+        :class:`cablefk.physics.equilibrium.Equilibrium`)."""
+        return self.status == OPTIMAL
+
 
 def euler_rate_matrix(angles: ArrayLike) -> FloatArray:
     """``E (3, 3)`` with ``omega = E @ [alpha', beta', gamma']`` for ``R = Rz Ry Rx``.

@@ -32,8 +32,8 @@ import numpy as np
 import pandas as pd
 from numpy.typing import ArrayLike, NDArray
 
-from cablefk.learn.exact import STATUSES
 from cablefk.model.robot import rotation
+from cablefk.physics.exact import STATUSES
 
 FloatArray = NDArray[np.float64]
 
