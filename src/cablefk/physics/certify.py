@@ -160,7 +160,8 @@ class _Program:
     """
 
     def __init__(self, robot: Robot, box: tuple[FloatArray, FloatArray] | None = None,
-                 objective: FloatArray | None = None, height_cap: bool = False) -> None:
+                 objective: FloatArray | None = None, height_cap: bool = False,
+                 _pattern: bool = True) -> None:
         self.robot, self.box, self.lifted = robot, box, box is not None
         n = robot.n_cables
         self.iq = 3                      # first q column (lifted only)
@@ -215,9 +216,23 @@ class _Program:
                 rows.append(self._row({self.iQ + t: -(1.0 if i == j else _SQRT2)}))
                 b.append(0.0)
             cones.append(("psd", 4))
-        self.A = sparse.csc_matrix(np.array(rows))
-        self.AT = np.ascontiguousarray(np.array(rows).T)
+        dense = np.array(rows)
         self.b = np.array(b)
+        if not _pattern:  # a region's values only (set_region)
+            self._dense = dense
+            return
+        if self.lifted:
+            # The cut coefficients change per region: the pattern is every slot a region can
+            # fill (a generic box), so a node only updates the solver's values.
+            generic = _Program._cut_pattern(robot, len(rows))
+            mask = (dense != 0) | generic
+        else:
+            mask = dense != 0
+        cols, rws = np.nonzero(mask.T)        # column-major: CSC order
+        self._slots = (rws, cols)
+        indptr = np.searchsorted(cols, np.arange(self.nx + 1))
+        self.A = sparse.csc_matrix((dense[rws, cols], rws, indptr), shape=dense.shape)
+        self.AT = np.ascontiguousarray(dense.T)
         self.cones = cones
         self.c = np.zeros(self.nx)
         if objective is None:
@@ -225,6 +240,27 @@ class _Program:
         else:
             self.c[:3] = objective
         self._solver = None
+
+    _PATTERNS: dict = {}
+
+    @staticmethod
+    def _cut_pattern(robot: Robot, n_rows: int) -> NDArray[np.bool_]:
+        """Slots of a lifted program that some region fills (a box with no zero bound)."""
+        key = (robot.n_cables, n_rows)
+        if key not in _Program._PATTERNS:
+            lo, hi = np.full(4, -0.3), np.full(4, 0.7)
+            _Program._PATTERNS[key] = _Program(robot, box=(lo, hi), _pattern=False)._dense != 0
+        return _Program._PATTERNS[key]
+
+    def set_region(self, lo: FloatArray, hi: FloatArray) -> None:
+        """Move a lifted program to another region (same pattern, new cut values)."""
+        other = _Program(self.robot, box=(lo, hi), _pattern=False)
+        self.box, self.b = (lo, hi), other.b
+        self.AT = np.ascontiguousarray(other._dense.T)
+        self.A = sparse.csc_matrix((other._dense[self._slots], self.A.indices, self.A.indptr),
+                                   shape=self.A.shape)
+        if self._solver is not None:
+            self._solver.update(A=self.A.data)
 
     def _row(self, coef: Mapping[int, float]) -> FloatArray:
         row = np.zeros(self.nx)
@@ -414,7 +450,7 @@ class Certifier:
         self.params = params or CertifyParams()
         self._root = _Program(robot)
         self._spread: dict[int, _Program] = {}
-        self._last_q: dict[tuple[bytes, bytes], FloatArray | None] = {}
+        self._lifted: _Program | None = None
 
     def certify(self, lengths: ArrayLike, spread: bool = False) -> Certificate:
         """Certificate of one ``(n,)`` length set, m (see the module doc).
@@ -480,20 +516,24 @@ class Certifier:
                                          outer_radii(self.robot, L)[None])
         return bool(np.asarray(meets).ravel()[0])
 
-    def _polish(self, L: FloatArray, position: FloatArray, q: FloatArray) -> Any:
-        """The exact FK from the relaxed pose: a feasible local minimum, or None."""
+    def _polish(self, L: FloatArray, position: FloatArray, q: FloatArray,
+                fallback: bool = True) -> Any:
+        """The exact FK from the relaxed pose: a feasible local minimum, or None. Without
+        ``fallback`` (inside branch and bound, where most starts are poor) only the compiled
+        refinement runs, not the numpy path's slow safety net."""
         from cablefk.physics import exact
 
         pose = np.r_[position, angles_from_rotation(quaternion_rotation(q))]
         setup = exact.compiled_setup(self.robot)
         one = None if setup is None else exact.solve_one(
-            setup, self.robot, np.ascontiguousarray(L), np.ascontiguousarray(pose))
-        if one is None:
+            setup, self.robot, np.ascontiguousarray(L), np.ascontiguousarray(pose),
+            fallback=fallback)
+        if one is None and (fallback or setup is None):
             out = exact.solve_exact(self.robot, L[None], pose[None])
             one = exact.FKSolution(out["pose"][0], out["tension"][0], out["taut"][0],
                                    float(out["residual"][0]), str(out["status"][0]), pose,
                                    None)
-        status = str(one.status)
+        status = "failed" if one is None else str(one.status)
         if status not in ("exact", "neutral"):
             return None
         pose = one.pose
@@ -516,11 +556,11 @@ class Certifier:
         """Best-first branch and bound over boxes of the hemisphere ``w >= 0``."""
         p = self.params
         lo0, hi0 = np.array([0.0, -1, -1, -1]), np.ones(4)
-        heap = [(root_lower, 0, lo0, hi0)]
+        heap = [(root_lower, 0, lo0, hi0, None)]
         count, nodes, lower = 1, 1, root_lower
         reason = ""
         while heap:
-            node_lower, _, lo, hi = heapq.heappop(heap)
+            node_lower, _, lo, hi, info = heapq.heappop(heap)
             lower = node_lower
             if best is not None and best.upper_bound - lower <= p.tol:
                 break
@@ -530,22 +570,20 @@ class Certifier:
             if time.perf_counter() - t0 > p.max_seconds:
                 reason = f"time budget ({p.max_seconds} s) spent"
                 break
-            for child in _split(lo, hi, self._last_q.get((lo.tobytes(), hi.tobytes()))):
+            for child in _split(lo, hi, info):
                 nodes += 1
-                bound, q, x = self._node(L, *child)
+                bound, q, x, gap = self._node(L, *child)
                 bound = max(bound, node_lower)  # a child lies inside its parent
                 if q is not None:
-                    cand = self._polish(L, x[:3], q)
+                    cand = self._polish(L, x[:3], q, fallback=False)
                     if cand is not None and (best is None
                                              or cand.upper_bound < best.upper_bound):
                         best = cand
                 if bound < np.inf and (best is None or bound < best.upper_bound - p.tol):
-                    self._last_q[(child[0].tobytes(), child[1].tobytes())] = q
-                    heapq.heappush(heap, (bound, count, *child))
+                    heapq.heappush(heap, (bound, count, *child, None if q is None else (q, gap)))
                     count += 1
         else:
             lower = best.upper_bound if best is not None else np.inf
-        self._last_q.clear()
         if best is None:
             if not heap and np.isinf(lower):
                 return self._empty("infeasible", "every region of the quaternion "
@@ -557,26 +595,32 @@ class Certifier:
             return self._finish(best, lower, nodes, status, f"branch and bound, {nodes} nodes")
         return self._finish(best, lower, nodes, "uncertified", reason)
 
-    def _node(self, L: FloatArray, lo: FloatArray, hi: FloatArray
-              ) -> tuple[float, FloatArray | None, FloatArray | None]:
-        """Lower bound of one region, with its relaxed quaternion and solution."""
+    def _node(self, L: FloatArray, lo: FloatArray, hi: FloatArray) -> tuple:
+        """``(bound, q, x, gap)`` of one region: its lower bound, the relaxed quaternion and
+        solution, and the lifting's gap ``Q_uu - q_u^2`` per coordinate (None where the
+        solver gave no solution)."""
         if np.sum(np.maximum(np.abs(lo), np.abs(hi)) ** 2) < 1.0 - 1e-12:
-            return np.inf, None, None   # the box lies inside the unit ball: no unit q
-        prog = _Program(self.robot, box=(lo, hi))
+            return np.inf, None, None, None   # the box lies inside the unit ball: no unit q
+        prog = self._lifted
+        if prog is None:
+            prog = self._lifted = _Program(self.robot, box=(lo, hi))
+        else:
+            prog.set_region(lo, hi)
         b = prog.b_for(L)
         box = prog.x_box(L)
         sol = prog.solve(b, self.params.clarabel)
         z = np.asarray(sol.z)
         if _infeasible(sol) and prog.infeasible_proved(z, b, box):
-            return np.inf, None, None
+            return np.inf, None, None, None
         bound = prog.dual_bound(z, b, box) if np.all(np.isfinite(z)) else -np.inf
         x = np.asarray(sol.x)
         if not _solved(sol) or not np.all(np.isfinite(x)):
-            return bound, None, None
+            return bound, None, None, None
         q = x[prog.iq:prog.iq + 4]
+        gap = np.array([x[prog.iQ + _TRI4.index((u, u))] for u in range(4)]) - q ** 2
         if np.linalg.norm(q) < 1e-9:
             q = prog.relaxed_q(x)[0]
-        return bound, q / np.linalg.norm(q), x
+        return bound, q / np.linalg.norm(q), x, gap
 
     def _position_spread(self, L: FloatArray, cert: Certificate) -> tuple[bool, float]:
         """Bound x and y of the COM over the relaxed poses no higher than the upper bound;
@@ -617,11 +661,18 @@ class _Candidate:
     upper_bound: float
 
 
-def _split(lo: FloatArray, hi: FloatArray, q: FloatArray | None
+def _split(lo: FloatArray, hi: FloatArray, info: tuple | None
            ) -> tuple[tuple[FloatArray, FloatArray], ...]:
-    """Two children of a box: the widest coordinate halved (at the node's relaxed
-    quaternion when it lies well inside, which cuts off its relaxed optimum)."""
-    u = int(np.argmax(hi - lo))
+    """Two children of a box: the coordinate whose lifting is loosest at the node's relaxed
+    optimum (largest ``Q_uu - q_u^2``; the widest without one), halved at the relaxed
+    quaternion when it lies well inside (which cuts the relaxed optimum off), else at the
+    middle."""
+    q = None
+    if info is None or not np.max(info[1]) > 1e-9:
+        u = int(np.argmax(hi - lo))
+    else:
+        q, gap = info
+        u = int(np.argmax(gap))
     mid = (lo[u] + hi[u]) / 2
     if q is not None and lo[u] + 0.2 * (hi[u] - lo[u]) < q[u] < hi[u] - 0.2 * (hi[u] - lo[u]):
         mid = float(q[u])

@@ -436,8 +436,8 @@ def neutral_representative(robot: Robot, poses: FloatArray, L: FloatArray, tensi
 
 
 def solve_one(setup: object, robot: Robot, lengths: FloatArray, estimate: FloatArray,
-              lo: FloatArray | None = None, hi: FloatArray | None = None
-              ) -> FKSolution | None:
+              lo: FloatArray | None = None, hi: FloatArray | None = None,
+              fallback: bool = True) -> FKSolution | None:
     """One query on the compiled path with as little Python around it as possible (the
     control loop's call): the same answer as :func:`solve_exact`.
 
@@ -447,6 +447,8 @@ def solve_one(setup: object, robot: Robot, lengths: FloatArray, estimate: FloatA
             float64 start pose, m and rad.
         lo, hi: ``(n,)`` box of lengths (m) outside which the answer is flagged
             ``extrapolated``; None: not checked (the field is then None).
+        fallback: a query the compiled path leaves ``"failed"`` goes on to the numpy path and
+            its SLSQP safety net (milliseconds to tens of them); False: returned failed.
 
     Returns:
         :class:`FKSolution`, or None when a length is not finite and positive (the caller's
@@ -457,7 +459,7 @@ def solve_one(setup: object, robot: Robot, lengths: FloatArray, estimate: FloatA
         return None
     pose, ten, taut, res, code, extra = out
     status = STATUSES[code]
-    if code == 3:  # failed: the numpy path's SLSQP safety net
+    if code == 3 and fallback:  # failed: the numpy path's SLSQP safety net
         again = _solve_numpy(robot, lengths[None], estimate[None])
         pose, ten, taut = again["pose"][0], again["tension"][0], again["taut"][0]
         res, status = float(again["residual"][0]), str(again["status"][0])
