@@ -1,0 +1,345 @@
+"""The certified lowest equilibrium (cablefk.physics.certify) against independent searches.
+
+Contracts checked on several robots (the paper's, a 3-cable one, an uneven 4-cable one, a
+top-heavy one that needs branch and bound, and rings of 5 to 8 cables):
+- a certified pose fits its lengths within ``fit_tol``;
+- ``lower_bound <= upper_bound = pose height`` and the gap is within ``tol``;
+- it is never higher than an independent multi-start eq. 5 lowest, and that search never
+  finds a pose below the lower bound;
+- infeasible lengths are flagged, with a NaN pose; bad lengths raise naming ``lengths``;
+- the lower bound is a bound for *any* dual point, and a Farkas check never fires on
+  feasible lengths (the parts a wrong sign or a dropped projection would break).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import zlib
+
+import numpy as np
+import pytest
+
+from cablefk import certify as top_level_certify
+from cablefk.model.robot import Robot
+from cablefk.physics import certify as cm
+from cablefk.physics import statics
+from cablefk.physics.equilibrium import Certificate, Equilibrium
+from tests.conftest import paper_robot, three_cable_robot, uneven_robot
+
+TOL = cm.CertifyParams().tol
+
+
+def top_heavy_robot() -> Robot:
+    """Attachments 4 cm below the centre of mass: the root relaxation is loose here."""
+    anchors = [[-0.2, 0.2, 0.3], [0.2, 0.2, 0.3], [0.2, -0.2, 0.3], [-0.2, -0.2, 0.3]]
+    attachments = [[-0.03, 0.03, -0.04], [0.03, 0.03, -0.04], [0.03, -0.03, -0.04],
+                   [-0.03, -0.03, -0.04]]
+    return Robot(anchors=anchors, attachments=attachments, mass=0.5,
+                 inertia=[0.002, 0.002, 0.003])
+
+
+def ring_robot(n: int, seed: int = 3) -> Robot:
+    """``n`` anchors at uneven heights on a ring, attachments above and below the COM."""
+    rng = np.random.default_rng(seed)
+    ang = np.sort(rng.uniform(0, 2 * np.pi, n))
+    anchors = np.c_[0.3 * np.cos(ang), 0.3 * np.sin(ang), rng.uniform(0.25, 0.4, n)]
+    attachments = np.c_[0.04 * np.cos(ang + rng.normal(0, 0.3, n)), 0.04 * np.sin(ang),
+                        rng.uniform(-0.03, 0.03, n)]
+    return Robot(anchors=anchors, attachments=attachments, mass=0.5,
+                 inertia=[0.002, 0.002, 0.003])
+
+
+ROBOTS = {"paper": paper_robot, "three_cable": three_cable_robot, "uneven": uneven_robot,
+          "top_heavy": top_heavy_robot, "ring5": lambda: ring_robot(5),
+          "ring8": lambda: ring_robot(8)}
+
+
+def random_lengths(robot: Robot, rng: np.random.Generator, off: float, tilt_deg: float
+                   ) -> np.ndarray:
+    """IK lengths of a random pose below the anchors, ``off`` m of noise per cable."""
+    pose = np.r_[rng.uniform(-0.05, 0.05, 2), rng.uniform(-0.15, -0.05),
+                 np.radians(rng.uniform(-tilt_deg, tilt_deg, 3))]
+    return robot.ik(pose[None])[0] + rng.normal(0.0, off, robot.n_cables)
+
+
+def cable_excess(robot: Robot, pose: np.ndarray, lengths: np.ndarray) -> float:
+    return float(np.max(np.linalg.norm(robot.cable_vectors(pose[None])[0], axis=1) - lengths))
+
+
+@pytest.mark.parametrize("name", sorted(ROBOTS))
+@pytest.mark.parametrize("off, tilt", [(0.0, 0.0), (0.005, 0.0), (0.002, 15.0)])
+def test_certificate_is_feasible_and_no_search_beats_it(name, off, tilt):
+    robot = ROBOTS[name]()
+    rng = np.random.default_rng(zlib.crc32(f"{name} {off} {tilt}".encode()))
+    certifier = cm.Certifier(robot)
+    for _ in range(2):
+        L = random_lengths(robot, rng, off, tilt)
+        cert = certifier.certify(L)
+        assert cert.status in ("certified", "tied"), cert.reason
+        assert cable_excess(robot, cert.pose, L) <= certifier.params.fit_tol
+        assert cert.upper_bound == pytest.approx(cert.pose[2], abs=1e-15)
+        assert cert.lower_bound <= cert.upper_bound
+        assert cert.gap <= TOL
+        ref = statics.lowest_equilibrium(robot, L, starts=24, seed=1)
+        assert ref.status == "optimal"
+        assert cert.upper_bound <= ref.pose[2] + TOL
+        assert cert.lower_bound <= ref.pose[2] + 1e-12
+        assert cert.nodes >= 1 and cert.seconds > 0
+
+
+def test_top_heavy_needs_branch_and_bound_and_closes_the_gap():
+    robot = top_heavy_robot()
+    rng = np.random.default_rng(7)
+    L = random_lengths(robot, rng, 0.005, 10.0)
+    cert = cm.Certifier(robot).certify(L)
+    assert cert.status == "certified"
+    assert cert.nodes > 1, "the root relaxation is loose on a top-heavy EE"
+    root = cm.Certifier(robot, cm.CertifyParams(max_nodes=1)).certify(L)
+    assert root.status == "uncertified" and root.gap > TOL
+    assert root.lower_bound <= cert.lower_bound + 1e-12
+    assert "node budget" in root.reason
+
+
+def test_paper_robot_certified_at_the_root():
+    robot = paper_robot()
+    rng = np.random.default_rng(11)
+    certifier = cm.Certifier(robot)
+    nodes = [certifier.certify(random_lengths(robot, rng, 0.002, 5.0)).nodes
+             for _ in range(30)]
+    assert nodes.count(1) == 30
+
+
+def test_infeasible_lengths_are_flagged():
+    for robot in (paper_robot(), uneven_robot(), top_heavy_robot()):
+        certifier = cm.Certifier(robot)
+        # Far too short for the anchors' spread: proved by the balls or by Farkas.
+        for L in (np.full(robot.n_cables, 0.05), np.full(robot.n_cables, 0.2)):
+            cert = certifier.certify(L)
+            assert cert.status == "infeasible", (cert.status, cert.reason)
+            assert np.all(np.isnan(cert.pose)) and not cert.solved
+
+
+def test_farkas_check_never_fires_on_feasible_lengths():
+    robot = paper_robot()
+    prog = cm._Program(robot)
+    L = robot.ik(np.array([[0.0, 0.0, -0.1, 0.0, 0.0, 0.0]]))[0]
+    b, box = prog.b_for(L), prog.x_box(L)
+    rng = np.random.default_rng(0)
+    for _ in range(200):
+        assert not prog.infeasible_proved(rng.normal(size=len(b)), b, box)
+
+
+def test_dual_bound_is_a_bound_for_any_dual_point():
+    """Weak duality with the projection and the box: for random dual points the bound never
+    exceeds the height of a feasible pose (IK lengths of that pose: it fits exactly)."""
+    rng = np.random.default_rng(4)
+    for robot in (paper_robot(), uneven_robot(), top_heavy_robot()):
+        prog = cm._Program(robot)
+        for _ in range(40):
+            pose = np.r_[rng.uniform(-0.05, 0.05, 2), rng.uniform(-0.15, -0.05),
+                         np.radians(rng.uniform(-30, 30, 3))]
+            L = robot.ik(pose[None])[0] + 1e-3  # the pose fits with room to spare
+            b, box = prog.b_for(L), prog.x_box(L)
+            z = rng.normal(size=len(b)) * rng.uniform(0.1, 10)
+            assert prog.dual_bound(z, b, box) <= pose[2] + 1e-12
+        sol = prog.solve(b, cm.CertifyParams().clarabel)
+        # At the solver's own dual point the bound is tight (within the gap tolerance).
+        assert prog.dual_bound(np.asarray(sol.z), b, box) == pytest.approx(sol.obj_val,
+                                                                            abs=1e-8)
+
+
+def test_lifted_node_bound_is_a_bound_inside_its_region():
+    """A node's bound holds for every pose whose quaternion lies in its box."""
+    robot = top_heavy_robot()
+    rng = np.random.default_rng(9)
+    for _ in range(30):
+        q = rng.normal(size=4)
+        q = q / np.linalg.norm(q) * (1 if q[0] >= 0 else -1)
+        lo = np.clip(q - rng.uniform(0.01, 0.3, 4), [0, -1, -1, -1], 1)
+        hi = np.clip(q + rng.uniform(0.01, 0.3, 4), -1, 1)
+        R = cm.quaternion_rotation(q)
+        from cablefk.model.robot import angles_from_rotation
+
+        pose = np.r_[0.01, -0.02, -0.1, angles_from_rotation(R)]
+        L = robot.ik(pose[None])[0] + 1e-4
+        bound, *_ = cm.Certifier(robot)._node(L, lo, hi)
+        assert bound <= pose[2] + 1e-9
+
+
+def test_quaternion_map_is_a_rotation():
+    rng = np.random.default_rng(1)
+    for _ in range(20):
+        R = cm.quaternion_rotation(rng.normal(size=4))
+        assert np.allclose(R @ R.T, np.eye(3), atol=1e-12)
+        assert np.linalg.det(R) == pytest.approx(1.0)
+    # q = (cos t/2, 0, 0, sin t/2) turns by t about z
+    t = 0.3
+    R = cm.quaternion_rotation([np.cos(t / 2), 0, 0, np.sin(t / 2)])
+    assert np.allclose(R[:2, :2], [[np.cos(t), -np.sin(t)], [np.sin(t), np.cos(t)]])
+
+
+def test_point_mass_is_tied_in_pose_but_unique_in_position():
+    """With every attachment at the COM any orientation is lowest: the relaxation's optimal
+    face is all of conv SO(3), not rank one, so the pose is tied; the position is unique."""
+    base = paper_robot()
+    robot = base.replace(attachments=np.zeros_like(base.attachments))
+    L = np.linalg.norm(robot.anchors - np.array([0.01, -0.02, -0.1]), axis=1)
+    cert = cm.certify(robot, L)
+    assert cert.status == "tied"
+    assert cert.unique_position is True
+    assert cert.pose[:3] == pytest.approx([0.01, -0.02, -0.1], abs=1e-7)
+
+
+def test_rank_test_decides_the_status(monkeypatch):
+    robot = paper_robot()
+    L = robot.ik(np.array([[0.02, 0.01, -0.12, 0.05, -0.03, 0.02]]))[0]
+    strict = cm.certify(robot, L, params=cm.CertifyParams(rank_tol=1e-3))
+    assert strict.status == "certified" and strict.unique_position is True
+    # Tighten the rank test below the solver's own rank ratio: the same answer is then tied.
+    ratio = float(strict.reason.rsplit(" ", 1)[-1])
+    tight = cm.certify(robot, L, params=cm.CertifyParams(rank_tol=ratio / 2))
+    assert tight.status == "tied"
+    assert tight.pose == pytest.approx(strict.pose)
+
+
+@pytest.mark.parametrize("bad", [[0.3, 0.3, 0.3], [0.3, np.nan, 0.3, 0.3],
+                                 [0.3, np.inf, 0.3, 0.3], [0.3, 0.0, 0.3, 0.3],
+                                 [0.3, -0.1, 0.3, 0.3]])
+def test_bad_lengths_raise_naming_lengths(bad):
+    with pytest.raises(ValueError, match="lengths"):
+        cm.certify(paper_robot(), bad)
+
+
+def test_solver_failure_is_never_certified(monkeypatch):
+    robot = paper_robot()
+    L = robot.ik(np.array([[0.0, 0.0, -0.1, 0.0, 0.0, 0.0]]))[0]
+
+    class Failed:
+        status = "MaxIterations"
+        x = np.full(17, np.nan)
+        z = np.full(40, np.nan)
+
+    monkeypatch.setattr(cm._Program, "solve", lambda self, b, settings: Failed())
+    cert = cm.Certifier(robot).certify(L)
+    assert cert.status == "uncertified"
+    assert "MaxIterations" in cert.reason
+    assert not cert.solved
+
+
+def test_time_budget_is_kept():
+    robot = top_heavy_robot()
+    L = random_lengths(robot, np.random.default_rng(7), 0.005, 10.0)
+    cert = cm.Certifier(robot, cm.CertifyParams(max_seconds=1e-4)).certify(L)
+    assert cert.status == "uncertified" and "time budget" in cert.reason
+    assert cert.lower_bound <= cert.upper_bound
+
+
+def test_batch_equals_single_and_top_level_name():
+    robot = uneven_robot()
+    rng = np.random.default_rng(2)
+    L = np.array([random_lengths(robot, rng, 0.002, 5.0) for _ in range(3)])
+    certifier = cm.Certifier(robot)
+    many = certifier.certify_many(L)
+    for row, cert in zip(L, many, strict=True):
+        one = top_level_certify(robot, row, spread=False)
+        assert one.status == cert.status
+        assert one.pose == pytest.approx(cert.pose, abs=1e-9)
+
+
+def test_params_refuse_bad_values():
+    with pytest.raises(ValueError, match="certify.tol"):
+        cm.CertifyParams(tol=0.0)
+    with pytest.raises(ValueError, match="certify.max_nodes"):
+        cm.CertifyParams(max_nodes=True)
+    with pytest.raises(ValueError, match="unknown keys"):
+        cm.CertifyParams.from_config({"tolerance": 1e-7})
+    assert cm.CertifyParams.from_config({"tol_m": 1e-8}).tol == 1e-8
+
+
+def test_records_share_the_equilibrium_fields():
+    robot = paper_robot()
+    L = robot.ik(np.array([[0.0, 0.0, -0.1, 0.0, 0.0, 0.0]]))[0]
+    cert = cm.certify(robot, L)
+    eq = statics.lowest_equilibrium(robot, L, starts=2)
+    from cablefk.physics import exact
+
+    fk = exact.solve_one(exact.compiled_setup(robot), robot, np.ascontiguousarray(L),
+                         np.zeros(6)) if exact.BACKEND == "c" else None
+    for record in (cert, eq, fk):
+        if record is None:
+            continue
+        assert isinstance(record, Equilibrium)
+        assert record.solved
+    assert dataclasses.is_dataclass(cert) and isinstance(cert, Certificate)
+
+
+def _root_solution(robot: Robot, L: np.ndarray):
+    prog = cm._Program(robot)
+    b, box = prog.b_for(L), prog.x_box(L)
+    sol = prog.solve(b, cm.CertifyParams().clarabel)
+    return prog, b, box, np.asarray(sol.z), float(sol.obj_val)
+
+
+def _segments(prog) -> dict[str, list[slice]]:
+    out: dict[str, list[slice]] = {}
+    k = 0
+    for kind, d in prog.cones:
+        size = d * (d + 1) // 2 if kind == "psd" else d
+        out.setdefault(kind, []).append(slice(k, k + size))
+        k += size
+    return out
+
+
+def test_dual_points_outside_the_cone_still_give_a_bound():
+    """Dual points pushed out of their cones, in the directions that would raise an
+    unprojected bound above the optimum: the bound must stay below it."""
+    robot = paper_robot()
+    L = robot.ik(np.array([[0.02, -0.01, -0.1, 0.05, 0.0, -0.03]]))[0] + 0.002
+    prog, b, box, z, opt = _root_solution(robot, L)
+    seg = _segments(prog)
+    t = 0.5
+    heads = z.copy()  # a second-order cone's head lowered: -b'y rises by t * l_i
+    for s in seg["soc"]:
+        heads[s.start] -= t
+    psd = z.copy()    # -t I on the PSD block, +t on the trace row: -b'y rises by t
+    diag = [s for s in range(4)]
+    for k, (i, j) in enumerate(cm._TRI4):
+        if i == j:
+            psd[seg["psd"][0].start + k] -= t
+    psd[seg["zero"][0].start] -= t
+    assert len(diag) == 4
+    for y in (heads, psd):
+        assert prog.dual_bound(y, b, box) <= opt + 1e-8
+
+
+def test_lifted_dual_points_outside_the_cone_still_give_a_bound():
+    robot = top_heavy_robot()
+    rng = np.random.default_rng(5)
+    L = random_lengths(robot, rng, 0.003, 10.0)
+    cert = cm.certify(robot, L, spread=False)
+    lo, hi = np.array([0.0, -1, -1, -1]), np.ones(4)
+    prog = cm._Program(robot, box=(lo, hi))
+    b, box = prog.b_for(L), prog.x_box(L)
+    sol = prog.solve(b, cm.CertifyParams().clarabel)
+    z = np.asarray(sol.z)
+    seg = _segments(prog)
+    for _ in range(50):
+        y = z.copy()
+        cut = seg["nonneg"][0]
+        y[cut] -= rng.uniform(0, 1, cut.stop - cut.start)   # negative multipliers
+        assert prog.dual_bound(y, b, box) <= cert.upper_bound + 1e-9
+
+
+def test_a_two_rotation_face_is_tied():
+    """Lengths (paper robot) whose relaxed optimum has rank two: two rotations are lowest."""
+    robot = paper_robot()
+    L = np.array([0.47318601859617854, 0.4420168924131531, 0.3224259042865953,
+                  0.36783881183659656])
+    prog = cm._Program(robot)
+    sol = prog.solve(prog.b_for(L), cm.CertifyParams().clarabel)
+    _, ratio = prog.relaxed_q(np.asarray(sol.x))
+    assert ratio > 1e-2
+    cert = cm.certify(robot, L)
+    assert cert.status == "tied"
+    ref = statics.lowest_equilibrium(robot, L, starts=24, seed=0)
+    assert cert.upper_bound <= ref.pose[2] + TOL
