@@ -14,6 +14,7 @@ include: "workflow/rules/train.smk"
 include: "workflow/rules/validate.smk"
 include: "workflow/rules/control.smk"
 include: "workflow/rules/exact.smk"
+include: "workflow/rules/certify.smk"
 
 
 rule all:

@@ -131,6 +131,14 @@ offmanifold:            # FK model on lengths off the zero-angle IK manifold (wh
 exact_fk:               # exact FK report (rule fk_exact, cablefk.physics.exact): FKModel.solve against eq. 5 multi-start
   cases_per_domain: 100 # commanded test positions per domain (on manifold; 2, 5, 10 mm off; tilted; infeasible), each also solved by eq. 5 multi-start (~0.1 s), count
 
+certify:                # certified lowest equilibria (cablefk.physics.certify; rules certificates, uniqueness_certificates, performance_certify)
+  tol_m: 1.0e-7                 # a sample is certified when its pose's COM height lies within this of the proved lower bound, m (0.1 um)
+  rank_tol: 1.0e-3              # the relaxed optimum is one rotation when its 2nd eigenvalue is below this fraction of the 1st, ratio (-)
+  fit_tol_m: 1.0e-7             # a certified pose exceeds no cable length by more than this, m
+  max_nodes: 2000               # branch-and-bound node budget per query (1 = the root relaxation only), count
+  max_seconds: 10.0             # time budget per query, s
+  position_tol_m: 1.0e-4        # the lowest COM position is unique when every pose as low lies within this of it, m (statics.minima_tol_m)
+
 validation:             # convex check of every dataset sample (rule validation_equilibrium)
   position_tol_m: 5.0e-5        # goal: SOCP and simulator rest positions within this, m (0.05 mm)
   tension_tol_fraction: 0.01    # goal: every tension within this fraction of the weight m g, -
@@ -159,6 +167,9 @@ benchmarks:             # sizes of every timing benchmark (the performance_* rul
   batch_repeats: 20             # repeats of the batched calls, their time is tiny (performance_fk_methods), count
   timing_repeats: 2000          # single-sample queries timed per model (performance_lolimot, baselines), count
   control_ticks: 20000          # control ticks timed without the plant (performance_control), count
+  certify_samples: 300          # kept dataset samples certified one at a time and as a batch, and solved by eq. 5 multi-start (performance_certify), count
+  certify_top_heavy_drop_m: 0.04  # the top-heavy variant timed by performance_certify: the robot with every attachment moved this far below the COM, m
+  certify_top_heavy_samples: 20   # length sets of the top-heavy variant certified (branch and bound), count
 
 control:                # PD helix tracking, the loop of Fig. 12 (cablefk.control), docs/PAPER.md sec. 4
   helix:                # desired path, eq. H: x = c t sin t + x0, y = c t cos t + y0, z = c t + z0

@@ -135,6 +135,9 @@ TABLE_RESOLUTION: dict[str, dict[str, float]] = {
     # minima (SLSQP, 1e-8 mm): written in 1 um steps (minima are distinct above 0.1 mm, a
     # release is at a minimum within 0.5 mm). A gap below the height tolerance is a tie, 0.
     "uniqueness.csv": {"mm": 1e-3},
+    # Certificate gaps are interior-point noise (1e-10 to 1e-9 m, the solver's tolerance):
+    # written in 10 nm steps; a local minimum rests tens of um or more above the bound.
+    "certificates.csv": {"um": 1e-2},
 }
 
 

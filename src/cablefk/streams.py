@@ -25,6 +25,7 @@ STREAMS: dict[str, int] = {
     "fk_exact_reference": 62,         # fk_exact: eq. 5 multi-start starts of the reference
     "uniqueness": 401,                # uniqueness study: chosen length sets, starts, releases
     "fk_methods": 402,                # performance_fk_methods: the timed samples
+    "performance_certify": 403,       # performance_certify: the timed samples
     "dataset_split": zlib.crc32(b"cablefk.dataset.split"),    # data.shards: train/test split
     "fig06_settling": zlib.crc32(b"cablefk.fig06_settling"),  # Fig. 6: release poses
 }

@@ -709,3 +709,47 @@ def certify(robot: Robot, lengths: ArrayLike, params: CertifyParams | None = Non
         hit = (robot, params, Certifier(robot, params))
         _CERTIFIERS[id(robot)] = hit
     return hit[2].certify(lengths, spread=spread)
+
+
+# --------------------------------------------------------------------------- batches
+_WORKER: dict[str, Certifier] = {}
+
+
+def _init_worker(robot: Robot, params: CertifyParams) -> None:
+    _WORKER["certifier"] = Certifier(robot, params)
+
+
+def _work(chunk: FloatArray) -> list[Certificate]:
+    return _WORKER["certifier"].certify_many(chunk)
+
+
+def certify_batch(robot: Robot, lengths: ArrayLike, params: CertifyParams | None = None,
+                  workers: int = 1, chunk: int = 500,
+                  progress: Any | None = None) -> list[Certificate]:
+    """Certificates of ``(m, n)`` length sets (m) on ``workers`` processes, in row order.
+
+    Each process compiles the root program once and updates only its right-hand side per
+    row. ``progress(done, total)`` is called after each chunk of rows (for a log line).
+    """
+    L = np.atleast_2d(check_lengths(lengths, robot.n_cables, "lengths", max_ndim=2))
+    params = params or CertifyParams()
+    chunks = [L[a:a + chunk] for a in range(0, len(L), chunk)]
+    out: list[Certificate] = []
+    if workers <= 1 or len(chunks) <= 1:
+        certifier = Certifier(robot, params)
+        for part in chunks:
+            out += certifier.certify_many(part)
+            if progress is not None:
+                progress(len(out), len(L))
+        return out
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    ctx = multiprocessing.get_context("fork")
+    with ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=_init_worker,
+                             initargs=(robot, params)) as pool:
+        for part in pool.map(_work, chunks):
+            out += part
+            if progress is not None:
+                progress(len(out), len(L))
+    return out
