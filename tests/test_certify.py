@@ -343,3 +343,28 @@ def test_a_two_rotation_face_is_tied():
     assert cert.status == "tied"
     ref = statics.lowest_equilibrium(robot, L, starts=24, seed=0)
     assert cert.upper_bound <= ref.pose[2] + TOL
+
+
+def test_fk_model_solve_certifies_its_answers(tmp_path):
+    """FKModel.solve(..., certify=True) on a small model of the uneven robot."""
+    from cablefk.learn.fk import FKModel
+
+    robot = uneven_robot()
+    rng = np.random.default_rng(3)
+    poses, L = [], []
+    for _ in range(40):
+        Lk = random_lengths(robot, rng, 0.0, 0.0)
+        eq = cm.certify(robot, Lk, spread=False)
+        if eq.solved:
+            poses.append(eq.pose)
+            L.append(Lk)
+    model = FKModel(n_neurons=3, robot=robot).fit(np.array(L), np.array(poses))
+    one = model.solve(L[0], certify=True)
+    assert one.certified is True and one.certificate.solved
+    many = model.solve(np.array(L[:5]), certify=True)
+    assert many.certified.shape == (5,) and many.certified.all()
+    assert len(many.certificate) == 5
+    plain = model.solve(L[0])
+    assert plain.certificate is None and plain.certified is None
+    bad = model.solve(np.full(4, 0.05), certify=True)
+    assert bad.certified is False and bad.certificate.status == "infeasible"

@@ -343,10 +343,22 @@ specs:
       claim: {op: ">", threshold: 1}
       note: "RBF position MAE over the rule-selected improved-input LoLiMoT's (> 1: the RBF is worse)"
   claim_optimisation_slow:
-    source: reports/performance_fk_methods.csv
-    where: {id: eq5_multistart}
-    column: median_ms
-    times: {source: "config:control.rate", scale: 0.001}
-    claim: {op: ">", threshold: 1}
-    timing: "reports/performance.csv, eq5_query_control_periods"
-    note: "eq. 5 multi-start query time in control periods (> 1: too slow for the loop)"
+    # The claim is about optimisation as such: the convex certificate is an optimisation of
+    # eq. 5 (its relaxation, tight here, with a proof), so it answers the published id; the
+    # paper's kind of optimisation (nonconvex multi-start) stands beside it.
+    - variant: certified
+      source: reports/performance_certify.csv
+      where: {id: certify_single}
+      column: median_ms
+      times: {source: "config:control.rate", scale: 0.001}
+      claim: {op: ">", threshold: 1}
+      timing: "reports/performance.csv, certify_control_periods"
+      note: "certified global eq. 5 query (convex relaxation + polish, cablefk.physics.certify) in control periods (> 1: too slow for the loop); it fits inside one period, so optimisation as such is not too slow, only the multi-start route the paper had in mind (next row)"
+    - variant: eq5_multistart
+      source: reports/performance_fk_methods.csv
+      where: {id: eq5_multistart}
+      column: median_ms
+      times: {source: "config:control.rate", scale: 0.001}
+      claim: {op: ">", threshold: 1}
+      timing: "reports/performance.csv, eq5_query_control_periods"
+      note: "eq. 5 multi-start SLSQP query time in control periods (> 1: too slow for the loop)"

@@ -122,3 +122,52 @@ exact_fk_batch_per_s:
   column: batch_per_s
   unit: queries/s
   goal: {op: ">=", value: 100000}
+certify_single_ms:
+  area: certified statics
+  measure: "one certified lowest-equilibrium query (root relaxation + polish), median, one core"
+  source: reports/performance_certify.csv
+  where: {id: certify_single}
+  column: median_ms
+  unit: ms
+  goal: {op: "<=", value: 1.0}
+certify_speedup_vs_eq5:
+  area: certified statics
+  measure: "eq. 5 multi-start time / certified query time, same lengths"
+  source: reports/performance_certify.csv
+  where: {id: certify_single}
+  column: eq5_over_this
+  unit: x
+  goal: {op: ">=", value: 100}
+certify_control_periods:
+  area: certified statics
+  measure: "certified query time in control periods (< 1: a global, proved answer fits inside one tick)"
+  source: reports/performance_certify.csv
+  where: {id: certify_single}
+  column: median_ms
+  times: {source: "config:control.rate", scale: 0.001}
+  unit: control periods
+  goal: {op: "<", value: 1}
+certify_top_heavy_median_ms:
+  area: certified statics
+  measure: "top-heavy variant certified within certify.tol_m (branch and bound), median"
+  source: reports/performance_certify.csv
+  where: {id: certify_top_heavy}
+  column: median_ms
+  unit: ms
+  goal: {op: "<=", value: 200}
+certify_top_heavy_p95_ms:
+  area: certified statics
+  measure: "top-heavy variant certified (branch and bound), 95th percentile"
+  source: reports/performance_certify.csv
+  where: {id: certify_top_heavy}
+  column: p95_ms
+  unit: ms
+  goal: {op: "<=", value: 2000}
+certify_dataset_s:
+  area: certified statics
+  measure: "every converged dataset sample certified (rule certificates, its processes)"
+  source: reports/performance_certificates.csv
+  where: {quantity: wall time}
+  column: value
+  unit: s
+  goal: {op: "<=", value: 180}

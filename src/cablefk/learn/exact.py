@@ -85,7 +85,8 @@ def _solve_one_c(model, L: FloatArray) -> FKSolution | None:
     return out._replace(extrapolated=bool(_extrapolated(model, L[None])[0]))
 
 
-def solve(model, lengths: ArrayLike, threads: int | None = None) -> FKSolution:
+def solve(model, lengths: ArrayLike, threads: int | None = None,
+          certify: bool | object = False) -> FKSolution:
     """Exact FK of an :class:`cablefk.learn.fk.FKModel` on its own robot (see module doc).
 
     Args:
@@ -93,10 +94,40 @@ def solve(model, lengths: ArrayLike, threads: int | None = None) -> FKSolution:
         lengths: ``(n,)`` or ``(m, n)`` cable lengths, m.
         threads: threads of a batch (the learned estimate and the compiled refinement;
             default :func:`cablefk.learn.kernel.default_threads`).
+        certify: also certify each answer globally lowest
+            (:func:`cablefk.physics.certify.certify`; a
+            :class:`cablefk.physics.certify.CertifyParams` sets its tolerances): fills the
+            ``certificate`` and ``certified`` fields (about a millisecond per query).
 
     Returns:
         :class:`FKSolution`; per-query fields are squeezed for ``(n,)`` lengths.
     """
+    out = _solve(model, lengths, threads)
+    if certify is False or certify is None:
+        return out
+    return _with_certificates(model, lengths, out, certify)
+
+
+def _with_certificates(model, lengths: ArrayLike, out: FKSolution, certify: object
+                       ) -> FKSolution:
+    """``out`` with the certificate of each query and whether the answer attains it."""
+    from cablefk.physics.certify import Certifier, CertifyParams
+
+    params = certify if isinstance(certify, CertifyParams) else CertifyParams()
+    certifier = Certifier(model.robot, params)
+    L = np.asarray(lengths, dtype=float)
+    one = L.ndim == 1
+    certs = certifier.certify_many(np.atleast_2d(L))
+    pose = np.atleast_2d(out.pose)
+    status = np.atleast_1d(out.status)
+    ok = np.array([c.solved and s in ("exact", "neutral")
+                   and p[2] <= c.lower_bound + params.tol
+                   for c, s, p in zip(certs, status, pose, strict=True)])
+    return out._replace(certificate=certs[0] if one else certs,
+                        certified=bool(ok[0]) if one else ok)
+
+
+def _solve(model, lengths: ArrayLike, threads: int | None) -> FKSolution:
     if model.robot is None:
         raise ValueError("model: the FK model holds no robot, so its lengths cannot be solved "
                          "exactly; fit it with robot=Robot(...) or load a model file saved "

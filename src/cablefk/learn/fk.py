@@ -260,14 +260,17 @@ class FKModel:
             out = fused.predict(self._transform(np.atleast_2d(arr)))
         return out[0] if arr.ndim == 1 else out
 
-    def solve(self, L: ArrayLike, threads: int | None = None) -> Any:
+    def solve(self, L: ArrayLike, threads: int | None = None, certify: Any = False) -> Any:
         """Exact FK: :meth:`predict` refined to the lowest equilibrium of eq. 5.
 
         Returns a :class:`cablefk.physics.exact.FKSolution` (pose, tensions, taut cables,
         residual and a status ``"exact"``, ``"neutral"``, ``"infeasible"`` or ``"failed"``);
-        see :mod:`cablefk.physics.exact` for what each status guarantees.
+        see :mod:`cablefk.physics.exact` for what each status guarantees. With
+        ``certify=True`` (or a :class:`cablefk.physics.certify.CertifyParams`) each answer is
+        also certified globally lowest (:mod:`cablefk.physics.certify`): the fields
+        ``certificate`` and ``certified`` are then set.
         """
-        return _exact_module().solve(self, L, threads)
+        return _exact_module().solve(self, L, threads, certify)
 
     # ----------------------------------------------------------------- storage
     def to_dict(self) -> dict[str, Any]:

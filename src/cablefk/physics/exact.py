@@ -42,7 +42,7 @@ from __future__ import annotations
 import math
 import weakref
 from concurrent.futures import ThreadPoolExecutor
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -119,6 +119,12 @@ class FKSolution(NamedTuple):
         estimate: ``(6,)`` or ``(m, 6)`` the learned estimate the refinement started from.
         extrapolated: bool or ``(m,)``: the lengths lie outside the model's training domain
             (the estimate is an extrapolation; the refinement does not care).
+        certificate: None, or (``FKModel.solve(..., certify=True)``) the
+            :class:`cablefk.physics.equilibrium.Certificate` of the lengths (a list for a
+            batch).
+        certified: None, or bool / ``(m,)``: the answer is exact or neutral and its height
+            lies within the certificate's tolerance of the proved lowest (the global lowest,
+            not only the lowest of the starts).
     """
 
     pose: FloatArray
@@ -128,6 +134,8 @@ class FKSolution(NamedTuple):
     status: NDArray[np.str_] | str
     estimate: FloatArray
     extrapolated: NDArray[np.bool_] | bool
+    certificate: Any = None
+    certified: NDArray[np.bool_] | bool | None = None
 
     @property
     def solved(self) -> NDArray[np.bool_] | bool:

@@ -63,7 +63,8 @@ def orientation_unique(status: ArrayLike) -> NDArray:
 
 def case_frame(domain: str, reference: FloatArray, ref_status: ArrayLike, estimate: FloatArray,
                pose: FloatArray, status: ArrayLike, seconds: ArrayLike,
-               ref_unique: ArrayLike | None = None) -> pd.DataFrame:
+               ref_unique: ArrayLike | None = None,
+               certified: ArrayLike | None = None) -> pd.DataFrame:
     """One row per case: statuses, errors of the estimate and of the exact answer, time.
 
     Args:
@@ -72,7 +73,9 @@ def case_frame(domain: str, reference: FloatArray, ref_status: ArrayLike, estima
             learned and exact poses; status: ``(m,)`` exact-FK statuses; seconds: ``(m,)``
             wall time of each one-query ``solve``, s; ref_unique: ``(m,)`` the reference's
             lowest minimum has no tie in height (``EquilibriumResult.unique_lowest``), kept
-            as ``reference_unique`` for inspection, not used (see the module's notes).
+            as ``reference_unique`` for inspection, not used (see the module's notes);
+            certified: ``(m,)`` the answer's height is proved the global lowest
+            (``FKSolution.certified``), kept as ``certified``.
 
     Angle errors (learned and exact) are NaN where the orientation is not unique
     (:func:`orientation_unique`): the reference's angles are arbitrary there.
@@ -94,6 +97,8 @@ def case_frame(domain: str, reference: FloatArray, ref_status: ArrayLike, estima
         "seconds": np.asarray(seconds, dtype=float)})
     if ref_unique is not None:
         frame.insert(3, "reference_unique", np.asarray(ref_unique, dtype=bool))
+    if certified is not None:
+        frame.insert(4, "certified", np.asarray(certified, dtype=bool))
     return frame
 
 
@@ -119,6 +124,10 @@ def domain_row(cases: pd.DataFrame) -> dict[str, Any]:
     row["agree_1um_pct"] = 100 * float((solved & ref_ok & (err <= AGREE_TOL)).sum()
                                        / max(int(ref_ok.sum()), 1))
     row["wrong_over_0p1mm"] = int((solved & ((err > WRONG_TOL) | ~ref_ok)).sum())
+    if "certified" in cases:
+        # Exact or neutral answers whose height is proved the global lowest (certify).
+        row["certified_pct_of_answered"] = (100 * float(cases.loc[solved, "certified"].mean())
+                                            if solved.any() else np.nan)
     row["infeasible_flagged_pct"] = 100 * float(
         (cases["status"][cases["reference_status"] == "infeasible"] == "infeasible").mean()
     ) if (cases["reference_status"] == "infeasible").any() else np.nan
@@ -191,3 +200,73 @@ def reference_equilibria(robot, lengths: ArrayLike, params, root: np.random.Seed
         out = [run(t) for t in tasks]
     return (np.array([o[0] for o in out]).reshape(len(L), 6), np.array([o[1] for o in out]),
             np.array([o[2] for o in out]), np.array([o[3] for o in out], dtype=bool))
+
+
+def solve_domains(model, commanded: FloatArray, rng: np.random.Generator,
+                  roots: list, count: int, params, workers: int
+                  ) -> tuple[pd.DataFrame, FloatArray, list[FloatArray]]:
+    """Every domain's cases solved by ``model`` one query at a time (timed) and as a
+    certified batch, beside the eq. 5 multi-start reference.
+
+    Args:
+        model: the FK model; commanded: ``(k, 3)`` commanded test positions, m; rng: draws
+            the cases; roots: one seed sequence per domain (the reference's starts); count:
+            cases per domain; params: eq. 5 settings; workers: processes of the reference.
+
+    Returns:
+        ``(cases, eq5_seconds, lengths)``: the :func:`case_frame` of every domain, the
+        reference's wall times (s) of its feasible cases, and each domain's ``(count, n)``
+        lengths.
+    """
+    import time
+
+    from cablefk.data.offmanifold import DOMAINS, domain_lengths
+
+    parts, eq5_s, all_L = [], [], []
+    for k, (name, *_) in enumerate(DOMAINS):
+        L = domain_lengths(model.robot, commanded[rng.choice(len(commanded), count,
+                                                             replace=False)], name, rng)
+        ref, ref_status, ref_s, ref_unique = reference_equilibria(
+            model.robot, L, params, roots[k], workers=workers)
+        eq5_s.append(ref_s[ref_status != "infeasible"])
+        seconds = []
+        for row in L:  # one query at a time, as a controller asks
+            t0 = time.perf_counter()
+            model.solve(row)
+            seconds.append(time.perf_counter() - t0)
+        sol = model.solve(L, certify=True)
+        parts.append(case_frame(name, ref, ref_status, sol.estimate, sol.pose, sol.status,
+                                seconds, ref_unique, sol.certified))
+        all_L.append(L)
+    return pd.concat(parts, ignore_index=True), np.concatenate(eq5_s), all_L
+
+
+def notes(count: int, label: str, starts: int) -> str:
+    """The notes of reports/fk_exact.md."""
+    return f"""
+    {count} cases per domain from commanded test positions (seeded), solved by the controller's
+    FK model `{label}` (results/fk_model.json): `learned` is FKModel.predict, `exact`
+    FKModel.solve (cablefk.physics.exact: the estimate refined by damped Newton on the KKT
+    conditions of eq. 5 from the estimate and the settler's level start, and from four tilted
+    starts where those two disagree; the lowest strict minimum kept). Reference: eq. 5
+    multi-start SLSQP ({starts} starts, cablefk.physics.statics.lowest_equilibrium).
+    Shares in % of the domain; `agree_1um_pct`: exact or neutral answers within 1 um of the
+    reference, in % of the cases the reference solved; `wrong_over_0p1mm`: answers marked exact or
+    neutral more than 0.1 mm from the reference (or where it found none);
+    `certified_pct_of_answered`: exact or neutral answers whose height is proved the global
+    lowest (FKModel.solve(..., certify=True), cablefk.physics.certify: within certify.tol_m of
+    the relaxation's dual lower bound). Errors over the
+    cases the reference solved (exact errors over the answered ones; a neutral answer's angles
+    are not compared). Angles are compared only where the orientation is unique
+    (`n_angle_compared` cases): not where the exact FK answers `neutral`, since there the EE
+    can turn without raising its COM and the reference's angles are an arbitrary member of
+    that family (which one depends on floating-point noise); the exact answer's angle errors
+    elsewhere check that classification. The reference's own tie flag is not used: in nearly
+    flat valleys it flips with summation order (cablefk.report.exact_fk).
+    The reference (SLSQP) differs between CPUs by about
+    1e-5 mm and 1e-3 deg: the exact answer's errors, which are that noise, are written in
+    1 um and 0.01 deg steps, the learned estimate's in 10 um and 0.1 deg steps (0: below half a
+    step; cablefk.files.TABLE_RESOLUTION); the reference is not polished by the exact FK's own
+    Newton steps, so that it stays independent of the code under test. One-query solve times
+    per domain: reports/performance_exact_fk.csv.
+    """
