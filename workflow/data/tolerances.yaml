@@ -55,6 +55,7 @@ exact_columns: '^(n|n_\w+|count|samples|converged|failed|queries|neurons\w*|socp
 timing:
   files:
     - "reports/performance*"
+    - "results/performance*"
     - "reports/provenance.json"
     - "reports/full_rebuild.json"
     - "reports/report.html"

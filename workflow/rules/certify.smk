@@ -13,6 +13,7 @@ rule certificates:
         perf="reports/performance_certificates.csv",
         perf_md="reports/performance_certificates.md",
         samples="results/certificates.parquet",
+        times="results/performance_certificate_times.parquet",
     params:
         robot=config["robot"],
         certify=config["certify"],
@@ -75,6 +76,7 @@ rule performance_certify:
 rule performance_certificates_figure:
     input:
         samples="results/certificates.parquet",
+        times="results/performance_certificate_times.parquet",
     output:
         report("figures/performance_certificates.png", caption="../report/performance_certificates.rst", category="Statics"),
     params:

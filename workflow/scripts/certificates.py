@@ -28,7 +28,9 @@ def main(sm) -> None:
     wall = time.perf_counter() - started
     table = certificates.sample_table(dataset.sample_ids(frame)[rows], certs,
                                       frame["z"].to_numpy(float)[rows], params)
-    files.write_parquet(table, sm.output.samples)
+    # Wall times stay out of the byte-stable results/certificates.parquet.
+    files.write_parquet(table.drop(columns="seconds"), sm.output.samples)
+    files.write_parquet(table[["sample_id", "nodes", "seconds"]], sm.output.times)
     files.write_table(certificates.summary(table), sm.output.csv, md_path=sm.output.md,
                       title="Certified lowest equilibria of the dataset",
                       notes="\n".join(certificates.notes(table, params, len(frame))))

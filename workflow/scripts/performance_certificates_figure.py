@@ -10,6 +10,7 @@ from cablefk.report import plots
 
 def main(sm) -> None:
     table = pd.read_parquet(sm.input.samples)
+    times = pd.read_parquet(sm.input.times)
     solved = table[table["status"].isin(["certified", "tied"])]
     fig, axes = plots.figure(1, 3, figsize=(11, 3.6))
     gap_nm = np.maximum(solved["gap_m"].to_numpy(float) * 1e9, 1e-3)
@@ -20,7 +21,7 @@ def main(sm) -> None:
     axes[0].axvline(np.log10(tol_nm), color="C3", ls="--", lw=0.8,
                     label=f"tolerance certify.tol_m ({tol_nm:g} nm)")
     axes[0].legend(fontsize=7, loc="upper left")
-    ms = table["seconds"].to_numpy(float) * 1e3
+    ms = times["seconds"].to_numpy(float) * 1e3
     axes[1].hist(ms, bins=np.logspace(np.log10(max(ms.min(), 1e-2)), np.log10(ms.max()), 40),
                  color="C1")
     axes[1].set_xscale("log")

@@ -68,6 +68,10 @@ STATUSES = ("certified", "tied", "uncertified", "infeasible")
 _TRI4 = [(i, j) for j in range(4) for i in range(j + 1)]
 _TRI5 = [(i, j) for j in range(5) for i in range(j + 1)]
 _SQRT2 = np.sqrt(2.0)
+#: Height slack (m) above the upper bound of the programs that bound the COM position of the
+#: lowest poses (:meth:`Certifier._position_spread`): 1 nm lets the set have an interior while
+#: widening it by only ~sqrt(2 * 0.3 m * 1e-9 m) = 25 um on a 0.3 m pendulum.
+SPREAD_SLACK = 1e-9
 
 
 @dataclasses.dataclass(frozen=True)
@@ -626,7 +630,9 @@ class Certifier:
         """Bound x and y of the COM over the relaxed poses no higher than the upper bound;
         unique when every such COM lies within ``position_tol`` of the returned one. Only
         meaningful (and only asked) at a tight root."""
-        cap = cert.upper_bound
+        # Every lowest pose is no higher than the upper bound; the slack gives the program an
+        # interior (at the bound itself the feasible set is a point and the dual degenerates).
+        cap = cert.upper_bound + SPREAD_SLACK
         width = 0.0
         for k, axis in enumerate((np.array([1.0, 0, 0]), np.array([0, 1.0, 0]))):
             extent = []
@@ -639,7 +645,7 @@ class Certifier:
                 b = prog.b_for(L, cap=cap)
                 sol = prog.solve(b, self.params.clarabel)
                 z = np.asarray(sol.z)
-                if not np.all(np.isfinite(z)):
+                if not _solved(sol) or not np.all(np.isfinite(z)):
                     return False, np.inf
                 # min of sign * x_k is at least the bound
                 extent.append(sign * prog.dual_bound(z, b, prog.x_box(L)))

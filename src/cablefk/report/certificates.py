@@ -149,7 +149,7 @@ def uniqueness_notes(sets: pd.DataFrame, certs: Sequence[Certificate],
         "certificate 'unique' (pose): the root relaxation's optimum is one rotation (second "
         f"eigenvalue below {params.rank_tol:g} of the first) and the height is proved within "
         f"{params.tol * 1e6:g} um; 'not proved unique' otherwise (tied, or uncertified).",
-        "certificate 'unique' (COM position): every relaxed pose no higher than the certified "
+        "certificate 'unique' (COM position): every relaxed pose at most 1 nm above the certified "
         f"pose has its COM within {params.position_tol * 1e3:g} mm of it, bounded from the "
         "dual side (four more convex programs per set).",
         f"multi-start minima below the certified lower bound (must be 0): {below}.",
