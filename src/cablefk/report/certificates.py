@@ -34,7 +34,7 @@ def sample_table(ids: Sequence, certs: Sequence[Certificate], settled_z: np.ndar
         raise ValueError("sample_table: ids, certs and settled_z differ in length")
     lower = np.array([c.lower_bound for c in certs], dtype=float)
     above = np.asarray(settled_z, dtype=float) - lower
-    solved = np.array([c.solved for c in certs])
+    solved = np.array([c.solved for c in certs], dtype=bool)
     return pd.DataFrame({
         "sample_id": np.asarray(ids),
         "status": pd.Categorical([c.status for c in certs], categories=list(STATUSES)),
