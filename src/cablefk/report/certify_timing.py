@@ -18,7 +18,7 @@ from numpy.typing import NDArray
 
 from cablefk.model.robot import Robot
 from cablefk.physics import statics
-from cablefk.physics.certify import Certifier, CertifyParams
+from cablefk.physics.certify import Certifier, CertifyParams, certify_batch
 
 FloatArray = NDArray[np.float64]
 
@@ -51,7 +51,8 @@ def _row(row_id: str, method: str, seconds: FloatArray, period: float,
 
 def timing_table(robot: Robot, lengths: FloatArray, heavy_lengths: FloatArray,
                  heavy: Robot, params: CertifyParams, statics_params: statics.StaticsParams,
-                 eq5_count: int, control_rate: float) -> list[dict[str, Any]]:
+                 eq5_count: int, control_rate: float, workers: int = 1
+                 ) -> list[dict[str, Any]]:
     """Rows of the certified-query timing (see the module doc).
 
     Args:
@@ -60,6 +61,7 @@ def timing_table(robot: Robot, lengths: FloatArray, heavy_lengths: FloatArray,
         params: certifier settings; statics_params: eq. 5 multi-start settings.
         eq5_count: how many of ``lengths`` eq. 5 multi-start solves (it is ~100x slower).
         control_rate: control loop rate, Hz (the period the queries are compared with).
+        workers: processes of the batch row (:func:`cablefk.physics.certify.certify_batch`).
     """
     period = 1.0 / float(control_rate)
     certifier = Certifier(robot, params)
@@ -70,7 +72,8 @@ def timing_table(robot: Robot, lengths: FloatArray, heavy_lengths: FloatArray,
         certs.append(certifier.certify(row))
         single.append(time.perf_counter() - t0)
     t0 = time.perf_counter()
-    batch = certifier.certify_many(lengths)
+    batch = certify_batch(robot, lengths, params, workers=workers,
+                          chunk=max(1, -(-len(lengths) // max(1, workers))))
     per_query = (time.perf_counter() - t0) / len(lengths)
     eq5 = []
     for k, row in enumerate(lengths[:max(1, int(eq5_count))]):
@@ -88,7 +91,8 @@ def timing_table(robot: Robot, lengths: FloatArray, heavy_lengths: FloatArray,
     return [
         _row("certify_single", "certified lowest equilibrium, one query per call", single,
              period, certs, eq5_ms),
-        _row("certify_batch", "certified lowest equilibrium, certify_many (per query)",
+        _row("certify_batch", f"certified lowest equilibrium, certify_batch on {workers} "
+             "processes (wall time per query, process start included)",
              np.full(len(lengths), per_query), period, batch, eq5_ms),
         _row("eq5_multistart", f"eq. 5 multi-start SLSQP ({statics_params.starts} starts), "
              "not certified", eq5, period),
