@@ -45,6 +45,7 @@ benchmarks:             # tiny timing table for the smoke run
   timing_repeats: 50    # count
   control_ticks: 300    # count
   certify_samples: 20   # count
+  certify_eq5_samples: 3  # count
   certify_top_heavy_samples: 3  # count
 sweeps:                 # 5 x 17 x 3 = 255 commanded samples in the interior (all kept)
   x: [-0.04, 0.04]      # m

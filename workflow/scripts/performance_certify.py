@@ -26,7 +26,7 @@ def main(sm) -> None:
     heavy_L = heavy.ik(poses[:int(cfg["certify_top_heavy_samples"])])
     table = pd.DataFrame(certify_timing.timing_table(
         robot, L, heavy_L, heavy, params, statics.StaticsParams.from_config(sm.params.statics),
-        int(cfg["fk_methods_samples"]), float(sm.params.control_rate), int(sm.threads)))
+        int(cfg["certify_eq5_samples"]), float(sm.params.control_rate), int(sm.threads)))
     files.write_table(table, sm.output.csv, md_path=sm.output.md,
                       title="Time of the certified lowest equilibrium",
                       notes=certify_timing.notes(table.to_dict("records"), drop,
