@@ -353,7 +353,7 @@ specs:
       times: {source: "config:control.rate", scale: 0.001}
       claim: {op: ">", threshold: 1}
       timing: "reports/performance.csv, certify_control_periods"
-      note: "certified global eq. 5 query (convex relaxation + polish, cablefk.physics.certify) in control periods (> 1: too slow for the loop); it fits inside one period, so optimisation as such is not too slow, only the multi-start route the paper had in mind (next row)"
+      note: "certified global eq. 5 query (convex relaxation + polish, cablefk.physics.certify) in control periods (> 1: too slow for the loop); it fits inside one period, so optimisation as such is not too slow, only the multi-start route the paper had in mind is (claim_optimisation_slow@eq5_multistart)"
     - variant: eq5_multistart
       source: reports/performance_fk_methods.csv
       where: {id: eq5_multistart}
