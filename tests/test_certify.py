@@ -368,3 +368,34 @@ def test_fk_model_solve_certifies_its_answers(tmp_path):
     assert plain.certificate is None and plain.certified is None
     bad = model.solve(np.full(4, 0.05), certify=True)
     assert bad.certified is False and bad.certificate.status == "infeasible"
+
+
+@pytest.mark.parametrize("name", ["uneven", "paper", "ring5"])
+def test_lengths_at_the_edge_of_feasibility_are_decided(name):
+    """Lengths scaled to just above where the outer balls meet: the solver can stall there;
+    every answer is still a proof (infeasible, or certified and fitting), never a guess."""
+    from cablefk.physics.balls import lowest_point_in_balls, outer_radii
+
+    robot = ROBOTS[name]()
+    rng = np.random.default_rng(zlib.crc32(name.encode()))
+    certifier = cm.Certifier(robot)
+
+    def meets(L):
+        return bool(np.asarray(lowest_point_in_balls(robot.anchors[None],
+                                                     outer_radii(robot, L)[None])[1]).ravel()[0])
+
+    for k in range(6):
+        L0 = random_lengths(robot, rng, 0.003, 10.0)
+        lo, hi = 0.1, 1.0
+        for _ in range(40):
+            lo, hi = (lo, (lo + hi) / 2) if meets(L0 * (lo + hi) / 2) else ((lo + hi) / 2, hi)
+        L = L0 * hi * (1 + 10 ** rng.uniform(-5, -1.5))
+        cert = certifier.certify(L, spread=False)
+        assert cert.status in ("infeasible", "certified", "tied"), cert.reason
+        ref = statics.lowest_equilibrium(robot, L, starts=16, seed=k)
+        if cert.status == "infeasible":
+            assert ref.status != "optimal"
+        else:
+            assert cable_excess(robot, cert.pose, L) <= certifier.params.fit_tol
+            if ref.status == "optimal":
+                assert cert.upper_bound <= ref.pose[2] + TOL

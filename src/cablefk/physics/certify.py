@@ -495,23 +495,50 @@ class Certifier:
             return self._empty("infeasible", "the outer balls of eq. 6 do not meet")
         sol = prog.solve(b, settings)
         x, z = np.asarray(sol.x), np.asarray(sol.z)
-        if _infeasible(sol):
-            if prog.infeasible_proved(z, b, box):
-                return self._empty("infeasible", "Farkas certificate of the relaxation")
-            if not self._balls_meet(L):
-                return self._empty("infeasible", "the outer balls of eq. 6 do not meet")
-            return self._empty("uncertified", f"Clarabel: {sol.status}, certificate not "
-                                              "verified")
-        lower = prog.dual_bound(z, b, box) if np.all(np.isfinite(z)) else -np.inf
         if not _solved(sol) or not np.all(np.isfinite(x)):
-            return self._empty("uncertified", f"Clarabel: {sol.status}", lower)
+            # Infeasible, or stopped short (near the boundary of feasibility the solver can
+            # lose progress): try each proof of infeasibility, then let the tree go on.
+            proof = self._infeasibility_proof(L, prog, z, b, box)
+            if proof:
+                return self._empty("infeasible", proof)
+            if _infeasible(sol):
+                return self._empty("uncertified", f"Clarabel: {sol.status}, certificate not "
+                                                  "verified")
+            lower = prog.dual_bound(z, b, box) if np.all(np.isfinite(z)) else -np.inf
+            out = self._branch_and_bound(L, lower, None, t0)
+            if out.status == "uncertified":
+                out = dataclasses.replace(out, reason=f"root: Clarabel {sol.status}; "
+                                                      f"{out.reason}")
+            return out
+        lower = prog.dual_bound(z, b, box) if np.all(np.isfinite(z)) else -np.inf
         q, ratio = prog.relaxed_q(x)
         best = self._polish(L, x[:3], q)
         if best is not None and best.upper_bound - lower <= self.params.tol:
             tied = ratio > self.params.rank_tol or best.status == "neutral"
             return self._finish(best, lower, 1, "tied" if tied else "certified",
                                 f"root relaxation, rank ratio {ratio:.1e}")
+        if best is None:
+            # The relaxation has a pose but the polish found none: lengths just too short for
+            # the rigid EE are the usual reason, and the covering proves them cheaply.
+            from cablefk.physics.balls import no_pose_fits
+
+            if bool(no_pose_fits(self.robot, L[None])[0]):
+                return self._empty("infeasible", "a covering of the rotations leaves no room "
+                                                 "for the COM (balls.no_pose_fits)")
         return self._branch_and_bound(L, lower, best, t0)
+
+    def _infeasibility_proof(self, L: FloatArray, prog: _Program, z: FloatArray,
+                             b: FloatArray, box: tuple) -> str:
+        """The first proof that no pose fits the lengths, or "" (none found)."""
+        if np.all(np.isfinite(z)) and prog.infeasible_proved(z, b, box):
+            return "Farkas certificate of the relaxation"
+        if not self._balls_meet(L):
+            return "the outer balls of eq. 6 do not meet"
+        from cablefk.physics.balls import no_pose_fits
+
+        if bool(no_pose_fits(self.robot, L[None])[0]):
+            return "a covering of the rotations leaves no room for the COM (balls.no_pose_fits)"
+        return ""
 
     def _balls_meet(self, L: FloatArray) -> bool:
         from cablefk.physics.balls import lowest_point_in_balls
