@@ -4,6 +4,8 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 CORES  ?= all
+# bash for `set -o pipefail` (the venv step filters pip's output and must keep its exit status).
+SHELL  := /bin/bash
 
 .PHONY: reproduce verify smoke-reference test test-fast test-slurm mutation lint report clean-results venv
 
@@ -14,9 +16,13 @@ venv: $(STAMP)
 # compiles the FK query kernel (src/cablefk/learn/_fastfk.c, see setup.py), so a change to it
 # reinstalls too.
 $(STAMP): pyproject.toml setup.py requirements.lock src/cablefk/learn/_fastfk.c src/cablefk/physics/_exactfk.c
+	@echo "venv [1/4] creating $(VENV) with $(PYTHON)"
 	$(PYTHON) -m venv $(VENV)
+	@echo "venv [2/4] pip 26.3"
 	$(BIN)/python -m pip install --quiet --progress-bar off --upgrade "pip==26.3"
-	$(BIN)/python -m pip install --quiet --progress-bar off -r requirements.lock
+	@echo "venv [3/4] $$(grep -c '==' requirements.lock) pinned packages from requirements.lock (about 1.5 min; pip names each one)"
+	set -o pipefail; $(BIN)/python -m pip install --progress-bar off -r requirements.lock | grep --line-buffered -E '^(Collecting|Successfully installed)' | cut -c1-100
+	@echo "venv [4/4] cablefk itself, compiling the FK kernels"
 	$(BIN)/python -m pip install --quiet --progress-bar off --no-deps --no-build-isolation -e .
 	touch $(STAMP)
 
@@ -55,8 +61,7 @@ smoke-reference: $(STAMP)
 		--refresh tests/data/smoke_reference reports
 	rm -rf $(SMOKE_DIR)
 
-test: $(STAMP)
-	$(BIN)/ruff check src tests workflow
+test: lint
 	CABLEFK_REQUIRE_EXTENSION=1 $(BIN)/python -m pytest -q
 
 test-fast: $(STAMP)

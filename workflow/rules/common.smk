@@ -23,6 +23,17 @@ from cablefk.determinism import pin as _pin_kernels
 
 _pin_kernels()
 
+# Under `--sdm conda` every job runs in workflow/envs/cablefk.yaml (the lock's pins, written
+# by cablefk.report.conda_env), which holds the dependencies but not cablefk itself: the jobs
+# import this repository's src/, so they always run the checked-out code (its compiled
+# kernels if `make venv` built them in place, the numpy path otherwise).
+from snakemake.settings.types import DeploymentMethod as _DeploymentMethod
+
+if _DeploymentMethod.CONDA in workflow.deployment_settings.deployment_method:
+    _src = os.path.join(workflow.basedir, "src")
+    _path = [p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p]
+    os.environ.update(PYTHONPATH=os.pathsep.join([_src] + _path))
+
 # Every stage's rules file appends its final outputs here; `rule all` requests them all.
 ALL_TARGETS = []
 
@@ -68,3 +79,34 @@ def all_benchmarks(exclude=()):
     skip = {f"results/benchmarks/{name}.tsv" for name in exclude}
     files = [b for b in BENCHMARKS if "{" not in b] + EXTRA_BENCHMARKS
     return sorted(set(files) - skip)
+
+
+# Inputs of the report rules (workflow/rules/report.smk): the tables their specs read, so a
+# rule reruns when one changes.
+def comparison_sources():
+    """Every table the comparison spec reads (so the rule reruns when one changes)."""
+    import yaml
+
+    with open(repo_path("workflow/data/comparison.yaml")) as fh:
+        specs = yaml.safe_load(fh)["specs"]
+    sources = set()
+
+    def visit(spec):
+        for item in spec if isinstance(spec, list) else [spec]:
+            if "source" in item and not item["source"].startswith("config:"):
+                sources.add(item["source"])
+            for key in ("times", "divide_by"):
+                if key in item:
+                    visit(item[key])
+
+    for spec in specs.values():
+        visit(spec)
+    return sorted(sources)
+
+
+def goal_sources():
+    """Every table the performance goals read."""
+    import yaml
+
+    with open(repo_path("workflow/data/performance_goals.yaml")) as fh:
+        return sorted({g["source"] for g in yaml.safe_load(fh).values()})

@@ -29,6 +29,8 @@ rule simulate_tracking:
         runtime=20,
     benchmark:
         bench("simulate_tracking")
+    conda:
+        "../envs/cablefk.yaml"
     script:
         "../scripts/simulate_tracking.py"
 
@@ -50,6 +52,8 @@ rule tracking:
         log_path("tracking"),
     benchmark:
         bench("tracking")
+    conda:
+        "../envs/cablefk.yaml"
     script:
         "../scripts/tracking.py"
 
@@ -64,6 +68,8 @@ rule fig12_control_diagram:
         log_path("fig12_control_diagram"),
     benchmark:
         bench("fig12_control_diagram")
+    conda:
+        "../envs/cablefk.yaml"
     script:
         "../scripts/fig12_control_diagram.py"
 
@@ -82,6 +88,8 @@ rule fig13_tracking_errors:
         log_path("fig13_tracking_errors"),
     benchmark:
         bench("fig13_tracking_errors")
+    conda:
+        "../envs/cablefk.yaml"
     script:
         "../scripts/fig13_tracking_errors.py"
 
@@ -100,6 +108,8 @@ rule fig14_path_3d:
         log_path("fig14_path_3d"),
     benchmark:
         bench("fig14_path_3d")
+    conda:
+        "../envs/cablefk.yaml"
     script:
         "../scripts/fig14_path_3d.py"
 
@@ -118,6 +128,8 @@ rule ee_size_paths:
         runtime=15,
     benchmark:
         bench("ee_size_paths")
+    conda:
+        "../envs/cablefk.yaml"
     script:
         "../scripts/ee_size_paths.py"
 
@@ -134,6 +146,8 @@ rule ee_size:
         log_path("ee_size"),
     benchmark:
         bench("ee_size")
+    conda:
+        "../envs/cablefk.yaml"
     script:
         "../scripts/ee_size.py"
 
@@ -149,6 +163,8 @@ rule fig03_ee_size:
         log_path("fig03_ee_size"),
     benchmark:
         bench("fig03_ee_size")
+    conda:
+        "../envs/cablefk.yaml"
     script:
         "../scripts/fig03_ee_size.py"
 
@@ -174,6 +190,8 @@ rule emulated_tracking:
         runtime=30,
     benchmark:
         bench("emulated_tracking")
+    conda:
+        "../envs/cablefk.yaml"
     script:
         "../scripts/emulated_tracking.py"
 
@@ -193,6 +211,8 @@ rule emulated_experiment:
         log_path("emulated_experiment"),
     benchmark:
         bench("emulated_experiment")
+    conda:
+        "../envs/cablefk.yaml"
     script:
         "../scripts/emulated_experiment.py"
 
@@ -214,6 +234,8 @@ rule emulated_points:
         runtime=15,
     benchmark:
         bench("emulated_points")
+    conda:
+        "../envs/cablefk.yaml"
     script:
         "../scripts/emulated_points.py"
 
@@ -228,6 +250,8 @@ rule fig15_sim_vs_emulated:
         log_path("fig15_sim_vs_emulated"),
     benchmark:
         bench("fig15_sim_vs_emulated")
+    conda:
+        "../envs/cablefk.yaml"
     script:
         "../scripts/fig15_sim_vs_emulated.py"
 
@@ -244,6 +268,8 @@ rule fig16_emulated_tracking_errors:
         log_path("fig16_emulated_tracking_errors"),
     benchmark:
         bench("fig16_emulated_tracking_errors")
+    conda:
+        "../envs/cablefk.yaml"
     script:
         "../scripts/fig16_emulated_tracking_errors.py"
 
@@ -269,6 +295,8 @@ rule performance_control:
         runtime=10,
     benchmark:
         bench("performance_control")
+    conda:
+        "../envs/cablefk.yaml"
     script:
         "../scripts/performance_control.py"
 

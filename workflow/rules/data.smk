@@ -23,6 +23,8 @@ rule model_xml:
         bench("model_xml")
     log:
         log_path("model_xml"),
+    conda:
+        "../envs/cablefk.yaml"
     script:
         "../scripts/model_xml.py"
 
@@ -42,6 +44,8 @@ rule dataset_shard:
         bench("dataset_shard_{shard}")
     log:
         log_path("dataset_shard_{shard}"),
+    conda:
+        "../envs/cablefk.yaml"
     script:
         "../scripts/dataset_shard.py"
 
@@ -64,6 +68,8 @@ rule dataset_merge:
         bench("dataset_merge")
     log:
         log_path("dataset_merge"),
+    conda:
+        "../envs/cablefk.yaml"
     script:
         "../scripts/dataset_merge.py"
 
@@ -84,6 +90,8 @@ rule dataset_summary:
         bench("dataset_summary")
     log:
         log_path("dataset_summary"),
+    conda:
+        "../envs/cablefk.yaml"
     script:
         "../scripts/dataset_summary.py"
 
@@ -101,6 +109,8 @@ rule fig02_simulation_model:
         bench("fig02_simulation_model")
     log:
         log_path("fig02_simulation_model"),
+    conda:
+        "../envs/cablefk.yaml"
     script:
         "../scripts/fig02_simulation_model.py"
 
@@ -119,6 +129,8 @@ rule fig06_settling:
         bench("fig06_settling")
     log:
         log_path("fig06_settling"),
+    conda:
+        "../envs/cablefk.yaml"
     script:
         "../scripts/fig06_settling.py"
 
@@ -143,6 +155,8 @@ rule performance_settle:
         bench("performance_settle")
     log:
         log_path("performance_settle"),
+    conda:
+        "../envs/cablefk.yaml"
     script:
         "../scripts/performance_settle.py"
 

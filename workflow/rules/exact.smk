@@ -27,6 +27,8 @@ rule fk_exact:
         log_path("fk_exact"),
     benchmark:
         bench("fk_exact")
+    conda:
+        "../envs/cablefk.yaml"
     script:
         "../scripts/fk_exact.py"
 
@@ -40,6 +42,8 @@ rule ext_fk_exact:
         log_path("ext_fk_exact"),
     benchmark:
         bench("ext_fk_exact")
+    conda:
+        "../envs/cablefk.yaml"
     script:
         "../scripts/ext_fk_exact.py"
 

@@ -11,6 +11,8 @@ rule fig01_kinematic_model:
         bench("fig01_kinematic_model")
     log:
         log_path("fig01_kinematic_model"),
+    conda:
+        "../envs/cablefk.yaml"
     script:
         "../scripts/fig01_kinematic_model.py"
 
@@ -25,6 +27,8 @@ rule fig08_robot_structure:
         bench("fig08_robot_structure")
     log:
         log_path("fig08_robot_structure"),
+    conda:
+        "../envs/cablefk.yaml"
     script:
         "../scripts/fig08_robot_structure.py"
 
@@ -41,6 +45,8 @@ rule table01_geometry:
         bench("table01_geometry")
     log:
         log_path("table01_geometry"),
+    conda:
+        "../envs/cablefk.yaml"
     script:
         "../scripts/table01_geometry.py"
 

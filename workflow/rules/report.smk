@@ -12,6 +12,8 @@ rule assumptions:
         bench("assumptions")
     log:
         log_path("assumptions"),
+    conda:
+        "../envs/cablefk.yaml"
     script:
         "../scripts/assumptions.py"
 
@@ -19,27 +21,6 @@ rule assumptions:
 localrules: assumptions
 
 ALL_TARGETS += ["reports/assumptions.md"]
-
-
-def comparison_sources():
-    """Every table the comparison spec reads (so the rule reruns when one changes)."""
-    import yaml
-
-    with open(repo_path("workflow/data/comparison.yaml")) as fh:
-        specs = yaml.safe_load(fh)["specs"]
-    sources = set()
-
-    def visit(spec):
-        for item in spec if isinstance(spec, list) else [spec]:
-            if "source" in item and not item["source"].startswith("config:"):
-                sources.add(item["source"])
-            for key in ("times", "divide_by"):
-                if key in item:
-                    visit(item[key])
-
-    for spec in specs.values():
-        visit(spec)
-    return sorted(sources)
 
 
 rule comparison:
@@ -57,6 +38,8 @@ rule comparison:
         log_path("comparison"),
     benchmark:
         bench("comparison")
+    conda:
+        "../envs/cablefk.yaml"
     script:
         "../scripts/comparison.py"
 
@@ -64,13 +47,6 @@ rule comparison:
 localrules: comparison
 
 ALL_TARGETS += ["reports/comparison.csv", "reports/headline.md"]
-
-
-def goal_sources():
-    import yaml
-
-    with open(repo_path("workflow/data/performance_goals.yaml")) as fh:
-        return sorted({g["source"] for g in yaml.safe_load(fh).values()})
 
 
 rule performance:
@@ -86,6 +62,8 @@ rule performance:
         log_path("performance"),
     benchmark:
         bench("performance")
+    conda:
+        "../envs/cablefk.yaml"
     script:
         "../scripts/performance.py"
 
@@ -108,6 +86,8 @@ rule provenance:
         bench("provenance")
     log:
         log_path("provenance"),
+    conda:
+        "../envs/cablefk.yaml"
     script:
         "../scripts/provenance.py"
 

@@ -39,6 +39,8 @@ rule train_fk:
         bench("train_fk")
     log:
         log_path("train_fk"),
+    conda:
+        "../envs/cablefk.yaml"
     script:
         "../scripts/train_fk.py"
 
@@ -61,6 +63,8 @@ rule nn_errors:
         bench("nn_errors")
     log:
         log_path("nn_errors"),
+    conda:
+        "../envs/cablefk.yaml"
     script:
         "../scripts/nn_errors.py"
 
@@ -77,6 +81,8 @@ rule fig07_lolimot_structure:
         bench("fig07_lolimot_structure")
     log:
         log_path("fig07_lolimot_structure"),
+    conda:
+        "../envs/cablefk.yaml"
     script:
         "../scripts/fig07_lolimot_structure.py"
 
@@ -95,6 +101,8 @@ rule fig09_train_errors:
         bench("fig09_train_errors")
     log:
         log_path("fig09_train_errors"),
+    conda:
+        "../envs/cablefk.yaml"
     script:
         "../scripts/fig09_10_output_errors.py"
 
@@ -128,6 +136,8 @@ rule fig11_rmse_vs_neurons:
         bench("fig11_rmse_vs_neurons")
     log:
         log_path("fig11_rmse_vs_neurons"),
+    conda:
+        "../envs/cablefk.yaml"
     script:
         "../scripts/fig11_rmse_vs_neurons.py"
 
@@ -159,6 +169,8 @@ rule baselines:
         bench("baselines")
     log:
         log_path("baselines"),
+    conda:
+        "../envs/cablefk.yaml"
     script:
         "../scripts/baselines.py"
 
@@ -186,6 +198,8 @@ rule learning_curves:
         bench("learning_curves")
     log:
         log_path("learning_curves"),
+    conda:
+        "../envs/cablefk.yaml"
     script:
         "../scripts/learning_curves.py"
 
@@ -214,6 +228,8 @@ rule offmanifold_samples:
         bench("offmanifold_samples_{part}")
     log:
         log_path("offmanifold_samples_{part}"),
+    conda:
+        "../envs/cablefk.yaml"
     script:
         "../scripts/offmanifold_samples.py"
 
@@ -235,6 +251,8 @@ rule offmanifold:
         bench("offmanifold")
     log:
         log_path("offmanifold"),
+    conda:
+        "../envs/cablefk.yaml"
     script:
         "../scripts/offmanifold.py"
 
@@ -262,6 +280,8 @@ rule performance_lolimot:
         bench("performance_lolimot")
     log:
         log_path("performance_lolimot"),
+    conda:
+        "../envs/cablefk.yaml"
     script:
         "../scripts/performance_lolimot.py"
 

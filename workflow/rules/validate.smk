@@ -22,6 +22,8 @@ rule validation_equilibrium:
         log_path("validation_equilibrium"),
     benchmark:
         bench("validation_equilibrium")
+    conda:
+        "../envs/cablefk.yaml"
     script:
         "../scripts/validation_equilibrium.py"
 
@@ -48,6 +50,8 @@ rule uniqueness:
         log_path("uniqueness"),
     benchmark:
         bench("uniqueness")
+    conda:
+        "../envs/cablefk.yaml"
     script:
         "../scripts/uniqueness.py"
 
@@ -65,6 +69,8 @@ rule fig04_cable_shell:
         log_path("fig04_cable_shell"),
     benchmark:
         bench("fig04_cable_shell")
+    conda:
+        "../envs/cablefk.yaml"
     script:
         "../scripts/fig04_cable_shell.py"
 
@@ -83,6 +89,8 @@ rule fig05_workspace_intersection:
         log_path("fig05_workspace_intersection"),
     benchmark:
         bench("fig05_workspace_intersection")
+    conda:
+        "../envs/cablefk.yaml"
     script:
         "../scripts/fig05_workspace_intersection.py"
 
@@ -112,6 +120,8 @@ rule performance_fk_methods:
         log_path("performance_fk_methods"),
     benchmark:
         bench("performance_fk_methods")
+    conda:
+        "../envs/cablefk.yaml"
     script:
         "../scripts/performance_fk_methods.py"
 
