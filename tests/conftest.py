@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import os
 import shutil
 import subprocess
+import time
 from pathlib import Path
 
 import numpy as np
@@ -69,3 +71,38 @@ def any_robot(request) -> Robot:
 def robot() -> Robot:
     """The paper's robot (Table 1 with the erratum corrected)."""
     return paper_robot()
+
+
+def smoke_layout_dir(workdir: Path) -> Path:
+    """Where the smoke run at ``workdir`` records each figure's layout faults (cablefk.layout)."""
+    return workdir.with_name(workdir.name + "_layout")
+
+
+@pytest.fixture(scope="session")
+def smoke_run(tmp_path_factory) -> Path:
+    """One local run of the smoke pipeline, shared by every test that reads it (session
+    scope, defined here so that test modules share it); the repository's outputs must stay
+    untouched. Every figure's layout faults go to :func:`smoke_layout_dir`."""
+    from .test_pipeline import run_pipeline, tree_digest
+
+    before = {d: tree_digest(REPO / d) for d in ("figures", "reports")}
+    workdir = tmp_path_factory.mktemp("smoke_local")
+    started = time.perf_counter()
+    saved = os.environ.get("CABLEFK_FIGURE_LAYOUT")
+    os.environ["CABLEFK_FIGURE_LAYOUT"] = str(smoke_layout_dir(workdir))
+    try:
+        run_pipeline(workdir)
+    finally:
+        if saved is None:
+            os.environ.pop("CABLEFK_FIGURE_LAYOUT")
+        else:
+            os.environ["CABLEFK_FIGURE_LAYOUT"] = saved
+    print(f"smoke pipeline wall time: {time.perf_counter() - started:.1f} s")
+    assert {d: tree_digest(REPO / d) for d in ("figures", "reports")} == before
+    return workdir
+
+
+@pytest.fixture(scope="session")
+def smoke_layout(smoke_run) -> Path:
+    """The folder of the smoke run's figure layout records (``<stem>.json``)."""
+    return smoke_layout_dir(smoke_run)

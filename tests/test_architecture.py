@@ -12,8 +12,8 @@ from .conftest import REPO
 
 PACKAGE = REPO / "src" / "cablefk"
 #: Stages in data-flow order; a module may import its own stage and the ones before it.
-STAGES = ["files", "streams", "extensions", "determinism", "model", "physics", "data", "learn",
-          "control", "checks", "report", "cli"]
+STAGES = ["layout", "files", "streams", "extensions", "determinism", "model", "physics", "data",
+          "learn", "control", "checks", "report", "cli"]
 
 
 def module_name(path: Path) -> str:

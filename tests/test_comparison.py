@@ -121,3 +121,55 @@ def test_a_timing_claim_carries_its_verdict_but_not_its_number(published, run_di
     row = comparison.compare(published, s, {"control": {"kp": 3.4}}, run_dir).set_index(
         "id").loc["claim_x"]
     assert row["verdict"] == "differs"
+
+
+def test_one_rounding_rule_for_every_printed_number():
+    # 0.054435 is stored as 0.054434999...: printed 0.05443 wherever it is printed.
+    assert comparison.display(0.054435) == "0.05443"
+    assert comparison.display(0.0544350000001) == "0.05443"
+    assert comparison.display(35000.0) == "35000" and comparison.display(math.nan) == ""
+    table = pd.DataFrame({"id": ["a"], "published": [20.0], "ours": [0.054435],
+                          "tolerance": ["±50 %"]})
+    assert comparison.display_table(table)["ours"].tolist() == ["0.05443"]
+
+
+def _exact_spec(bound):
+    return {"mae": {"source": "errors.csv", "where": {"output": ["x"]}, "column": "mae",
+                    "tolerance": 5.0, "better": "lower", "exact_below": bound},
+            "kp": {"source": "config:control.kp"}, "claim_x": {"not_reproducible": "-"},
+            "hw": {"not_reproducible": "-"}}
+
+
+def test_an_exact_quantity_shows_exact_and_stays_out_of_the_biggest_differences(
+        published, run_dir):
+    table = comparison.compare(published, _exact_spec(1.5), {"control": {"kp": 3.4}}, run_dir)
+    row = table.set_index("id").loc["mae"]
+    assert math.isnan(row["ours"]) and row["tolerance"] == "exact: ours < 1.5 mm"
+    assert comparison.display_table(table).set_index("id").loc["mae", "ours"] == "exact"
+    assert "mae" not in comparison.biggest_differences(table)["id"].tolist()
+    # Above the bound the number is shown and the row says it is not exact.
+    table = comparison.compare(published, _exact_spec(0.5), {"control": {"kp": 3.4}}, run_dir)
+    row = table.set_index("id").loc["mae"]
+    assert row["ours"] == 1.0 and "not exact" in row["tolerance"]
+
+
+@pytest.mark.parametrize(("target", "word"), [(1.2, "met"), (0.8, "missed")])
+def test_a_goal_in_a_note_says_whether_the_row_meets_it(published, run_dir, target, word):
+    spec = specs()
+    spec["mae"] = dict(spec["mae"], where={"output": ["x"]},
+                       note_values={"floor": {"source": "errors.csv", "where": {"output": ["y"]},
+                                              "column": "mae"}},
+                       note="floor {floor} mm", goal={"op": "<=", "value": target})
+    table = comparison.compare(published, spec, {"control": {"kp": 3.4}}, run_dir)
+    note = table.set_index("id").loc["mae", "note"]
+    assert note == f"floor 2 mm; goal: ours <= {comparison.display(target)} mm: {word}"
+
+
+def test_two_verdicts_of_one_error_get_a_sentence_only_when_they_differ():
+    table = pd.DataFrame({"id": ["e_mm", "e_pct", "f_mm", "f_pct"],
+                          "published": [20.0, 0.4, 20.0, 0.4], "ours": [3.0, 1.2, 3.0, 0.06],
+                          "unit": ["mm", "%", "mm", "%"],
+                          "verdict": ["better", "worse", "better", "better"]})
+    out = comparison.same_quantity(table, [["e_mm", "e_pct"], ["f_mm", "f_pct"]])
+    assert len(out) == 1 and out[0].startswith("`e_mm` is better in mm")
+    assert "reference length of 5000 mm, ours over 250 mm" in out[0]

@@ -89,19 +89,6 @@ def assert_same_outputs(a: Path, b: Path) -> None:
             assert value == right[name], f"{name} differs between runs"
 
 
-@pytest.fixture(scope="session")
-def smoke_run(tmp_path_factory) -> Path:
-    """One local run of the smoke pipeline; the repository's outputs must stay untouched."""
-    before = {d: tree_digest(REPO / d) for d in ("figures", "reports")}
-    workdir = tmp_path_factory.mktemp("smoke_local")
-    started = time.perf_counter()
-    run_pipeline(workdir)
-    elapsed = time.perf_counter() - started
-    print(f"smoke pipeline wall time: {elapsed:.1f} s")
-    assert {d: tree_digest(REPO / d) for d in ("figures", "reports")} == before
-    return workdir
-
-
 def expected_targets(workdir: Path, configs: tuple[Path, ...] = (SMOKE,)) -> list[str]:
     """The inputs of `rule all` for the smoke config, read from the dry-run summary."""
     proc = subprocess.run([*snakemake_cmd(workdir, configs=configs)[:-2], "--summary"],

@@ -18,6 +18,8 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from cablefk import layout
+
 
 def _create_beside(target: Path) -> Path:
     """Create a new empty file beside ``target`` with the mode the umask gives.
@@ -319,6 +321,12 @@ def save_figure(fig: Any, path: str | Path, dpi: int = 150) -> None:
     stable_drawing(fig)
     with atomic_path(path) as tmp:
         fig.savefig(tmp, dpi=dpi, format="png", metadata={"Software": None})
+    folder = os.environ.get(layout.ENV)
+    if folder:  # the layout faults, for tests/test_figure_layout.py (cablefk.layout)
+        fig.set_dpi(dpi)
+        Path(folder).mkdir(parents=True, exist_ok=True)
+        write_json({"figure": Path(path).name, "problems": layout.problems(fig)},
+                   Path(folder) / f"{Path(path).stem}.json")
 
 
 @contextmanager

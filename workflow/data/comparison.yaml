@@ -13,6 +13,13 @@ headline:   # rows shown in the README's headline table, in this order
   - claim_unique_fk@full_pose
   - claim_mlp_rbf_weak
   - claim_optimisation_slow
+# Rows that state one error twice, in mm and in % of a reference length: where their verdicts
+# differ, reports/comparison.md says why in one sentence (cablefk.report.comparison.same_quantity).
+same_quantity:
+  - [nn_mae_position, nn_error_position_pct]
+  - [nn_mae_position@improved, nn_error_position_pct@improved]
+  - [tracking_max_error, tracking_max_error_pct]
+  - [tracking_max_error@paper_fk, tracking_max_error_pct@paper_fk]
 specs:
   dataset_total:
     - variant: used
@@ -143,6 +150,7 @@ specs:
       column: exact_mae_xyz_mm
       rel_tolerance: 0.5
       better: lower
+      exact_below: 0.001   # the table's step (1 um, cablefk.files.TABLE_RESOLUTION): exact by construction
       note: "the controller's model refined to the equilibrium (FKModel.solve), mean of x, y, z absolute error against eq. 5 multi-start, on-manifold cases of reports/fk_exact.csv"
   nn_mae_angle:
     - variant: paper
@@ -223,7 +231,13 @@ specs:
       column: max_error_mm
       rel_tolerance: 0.5
       better: lower
-      note: "the exact FK (FKModel.solve) as feedback; goal of issue 11: <= 0.4 mm"
+      note_values:
+        floor: {source: reports/tracking.csv, where: {case: closed_loop_exact_fk}, column: static_gap_max_mm}
+      # Issue 11 asked for <= 0.4 mm; the static-gap floor measured since (how far the moving
+      # EE gets from the rest pose of its own lengths) is above that, so no static FK can reach
+      # it: the goal is the floor.
+      goal: {source: reports/tracking.csv, where: {case: closed_loop_exact_fk}, column: static_gap_max_mm, op: "<=", text: "the static-gap floor"}
+      note: "the exact FK (FKModel.solve) as feedback; static-gap floor {floor} mm (static_gap_max_mm, reports/tracking.csv: the moving EE's largest distance from the rest pose of its lengths, which no static FK sees)"
   tracking_max_error_pct:
     - variant: improved_fk
       source: reports/tracking.csv

@@ -23,7 +23,16 @@ used), never typed in. Spec entry keys:
 - ``timing``: where the number is published instead (a performance table): our value is a
   timing, which another machine moves, so the row carries only the verdict (``ours`` empty)
   and the comparison table stays byte-stable.
-- ``note``: one line shown with the row.
+- ``note``: one line shown with the row. ``{name}`` in it is replaced by the number of the
+  spec ``note_values[name]`` (read like ``source``/``column``), printed as every number is
+  (:func:`display`), so a note never quotes a number by hand.
+- ``goal``: ``{op, value | spec, text}``: our own goal for the row; the note then says
+  whether the row meets it (``goal: ours <= 0.7133 mm (text): met``), so a note can never
+  cite a goal the row misses without saying so.
+- ``exact_below``: a quantity exact by construction (an exact solver's error): when ours is
+  below this bound (published unit) the row shows ``exact`` instead of a number (``ours``
+  empty in the CSV, the bound in ``tolerance``) and stays out of the biggest differences;
+  above it, the row is judged like any other and its tolerance says the bound was broken.
 
 An id's spec may also be a list of such entries, each with a ``variant`` name: the first
 answers the id, the others get rows ``<id>@<variant>`` (our extensions beside the replica).
@@ -39,6 +48,7 @@ from typing import Any
 
 import pandas as pd
 
+from cablefk.files import stable_float
 from cablefk.report.assumptions import config_value
 
 VERDICTS = ("reproduced", "better", "worse", "differs", "not reproducible here")
@@ -141,11 +151,76 @@ def _row(row_id: str, pub: float, unit: str, spec: Mapping[str, Any],
                 "note": spec["not_reproducible"]}
     ours = our_value(spec, config, read)
     verdict, tol = judge(pub, ours, spec)
-    note = spec.get("note", "")
+    values = {name: display(our_value(sub, config, read))
+              for name, sub in (spec.get("note_values") or {}).items()}
+    note = spec.get("note", "").format(**values)
+    if "goal" in spec:
+        note = f"{note}; {_goal_text(ours, unit, spec['goal'], config, read)}".lstrip("; ")
+    if "exact_below" in spec:
+        bound = float(spec["exact_below"])
+        if abs(ours) < bound:
+            ours, tol = math.nan, f"exact: ours < {bound:g} {unit}"
+        else:
+            tol = f"{tol}; not exact: ours >= {bound:g} {unit}"
     if "timing" in spec:
         ours, note = math.nan, f"{note} (a timing: the number is in {spec['timing']})".strip()
     return {"id": row_id, "published": pub, "ours": ours, "unit": unit, "verdict": verdict,
             "tolerance": tol, "note": note}
+
+
+def _goal_text(ours: float, unit: str, goal: Mapping[str, Any], config: Mapping[str, Any],
+               read: Callable[[str], pd.DataFrame]) -> str:
+    target = (float(goal["value"]) if "value" in goal else our_value(goal, config, read))
+    met = OPS[goal["op"]](ours, target)
+    text = f" ({goal['text']})" if goal.get("text") else ""
+    return f"goal: ours {goal['op']} {display(target)} {unit}{text}: {'met' if met else 'missed'}"
+
+
+def display(value: float) -> str:
+    """A number as every comparison table, note and the README print it: rounded as the CSV
+    stores it (:func:`cablefk.files.stable_float`, 7 significant digits), then to 4
+    significant digits; integers in full; NaN empty. The one rounding rule of the report."""
+    if pd.isna(value):
+        return ""
+    value = stable_float(float(value))
+    if value.is_integer() and abs(value) < 1e15:
+        return str(int(value))
+    return format(value, ".4g")
+
+
+def display_table(table: pd.DataFrame) -> pd.DataFrame:
+    """``table`` (:func:`compare`) as printed: numbers through :func:`display`, a row exact
+    by construction (``ours`` empty, tolerance ``exact: ...``) shown as ``exact``."""
+    out = table.copy()
+    for col in ("published", "ours", "ratio"):
+        if col in out.columns:
+            out[col] = out[col].map(display)
+    exact = table["tolerance"].astype(str).str.startswith("exact:") if "tolerance" in table else []
+    if len(exact):
+        out.loc[exact, "ours"] = "exact"
+    return out
+
+
+def same_quantity(table: pd.DataFrame, pairs: list[list[str]]) -> list[str]:
+    """One sentence per pair of rows that measure one error in two units (mm and % of a
+    reference length) and got different verdicts, saying why the verdicts differ: the
+    reference length each side's two numbers imply (mm / (% / 100))."""
+    rows = table.set_index("id")
+    out = []
+    for a, b in pairs:
+        ra, rb = rows.loc[a], rows.loc[b]
+        if ra["verdict"] == rb["verdict"]:
+            continue
+        paper_len = ra["published"] / (rb["published"] / 100.0)
+        our_len = ra["ours"] / (rb["ours"] / 100.0)
+        out.append(
+            f"`{a}` is {ra['verdict']} in {ra['unit']} ({display(ra['ours'])} against "
+            f"{display(ra['published'])}) while `{b}` is {rb['verdict']} in {rb['unit']} "
+            f"({display(rb['ours'])} against {display(rb['published'])}): the paper's two numbers "
+            f"describe one error only over a reference length of {display(paper_len)} "
+            f"{ra['unit']}, ours over {display(our_len)} {ra['unit']} (our workspace), so the "
+            f"{ra['unit']} verdict compares errors and the % verdict compares workspaces.")
+    return out
 
 
 def summary(table: pd.DataFrame) -> pd.DataFrame:
