@@ -3,6 +3,12 @@
 from __future__ import annotations
 
 import os
+
+# An offscreen OpenGL context for MuJoCo's renderer (Fig. 2) without a display: EGL, set
+# before mujoco is first imported. Without it mujoco tries GLFW, which warns "The DISPLAY
+# environment variable is missing" and then falls back anyway (cablefk.report.mujoco_view).
+os.environ.setdefault("MUJOCO_GL", "egl")
+
 import shutil
 import subprocess
 import time

@@ -83,3 +83,11 @@ def test_negative_lengths_are_refused_on_the_fast_path(model_file, capsys):
     path, _, lengths = model_file
     assert main(["fk", str(path), *map(str, -lengths)]) == 2
     assert "lengths: cable lengths must be positive" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("argv", [["--help"], ["fk", "--help"]])
+def test_help_is_plain_text(argv, capsys):
+    with pytest.raises(SystemExit):
+        main(argv)
+    out = capsys.readouterr().out
+    assert "cablefk" in out and "``" not in out

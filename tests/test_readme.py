@@ -67,3 +67,27 @@ def test_the_library_examples_run(tmp_path, monkeypatch):
     assert np.allclose(namespace["rest"].pose[:3], namespace["eq5"].pose[:3], atol=1e-3)
     assert namespace["poses"].shape == (1000, 6)
     assert np.allclose(namespace["poses"][0], namespace["pose"])
+
+
+#: A timing quoted in prose: microseconds, queries or samples per second, an "N x" speed-up.
+TIMING = re.compile(r"\b\d[\d,.]*\s?(?:us|µs|ms)\b|queries/s|samples per second|"
+                    r"\b\d[\d,.]*\s?x (?:less|faster|slower)")
+
+
+def _prose(text: str) -> str:
+    """The README without its generated blocks (those are checked against their reports)."""
+    return re.sub(r"<!-- begin:(\w+) -->.*?<!-- end:\1 -->", "", text, flags=re.DOTALL)
+
+
+def test_readme_prose_quotes_no_timing():
+    """Timings follow the machine and live only in reports/performance_*.md: the prose points
+    at those tables instead of quoting numbers that the next run changes."""
+    found = TIMING.findall(_prose((REPO / "README.md").read_text()))
+    assert not found, f"README prose quotes timings {found}: point at reports/performance_*.md"
+
+
+def test_the_timing_pattern_catches_what_it_names():
+    for text in ("about 1.5 us per sample", "~3,400x less than eq. 5", "1.1e5 queries/s",
+                 "a million samples per second"):
+        assert TIMING.search(text), text
+    assert not TIMING.search("a 1e-12 m change moves the path after 20 s")

@@ -19,8 +19,13 @@ from cablefk.learn.fk import DISPLAY, OUTPUTS, UNITS, FKModel
 from cablefk.model.robot import check_lengths
 
 
+def _plain(text: str) -> str:
+    """``text`` without reST inline-literal marks (a shell's help shows plain text)."""
+    return text.replace("``", "")
+
+
 def _parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="cablefk", description=__doc__.split("\n")[0])
+    parser = argparse.ArgumentParser(prog="cablefk", description=_plain(__doc__.split("\n")[0]))
     sub = parser.add_subparsers(dest="command", required=True)
     fk = sub.add_parser("fk", help="pose of the end-effector for given cable lengths")
     fk.add_argument("model", help="FK model file (JSON), e.g. results/fk_model.json")

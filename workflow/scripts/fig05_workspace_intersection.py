@@ -27,17 +27,20 @@ def main(sm) -> None:
     # printed in 10 um steps, below 10 um as agreement.
     agree = "agree within 10 um" if gap_um < 10 else f"{10 * round(gap_um / 10):.0f} um apart"
     fig = plots.plt.figure(figsize=(11, 4.8))
-    shell_figures.draw_intersection_3d(fig.add_subplot(1, 2, 1, projection="3d"), robot,
-                                       lengths, pose, points, int(cfg["grid_points"]))
+    ax3d = fig.add_subplot(1, 2, 1, projection="3d")
+    shell_figures.draw_intersection_3d(ax3d, robot, lengths, pose, points,
+                                       int(cfg["grid_points"]))
     shell_figures.draw_intersection_slice(fig.add_subplot(1, 2, 2), robot, lengths, points,
                                           int(cfg["slice_points"]), int(cfg["grid_points"]))
+    fig.legend(*ax3d.get_legend_handles_labels(), loc="lower center", ncol=3, fontsize=7)
     plots.finish(fig, sm.output[0],
                  f"Fig. 5 (reproduced): workspace for lengths "
                  f"{np.round(1e3 * lengths, 1).tolist()} mm (dataset sample "
                  f"{dataset.sample_ids(frame)[row]})\nlowest point: SOCP vs MuJoCo "
                  f"{agree}; "
                  f"the outer shells' lowest point (projected onto the "
-                 f"slice) lies {bound_mm:.2f} mm below the rest COM", fontsize=8)
+                 f"slice) lies {bound_mm:.2f} mm below the rest COM", fontsize=8,
+                 rect=(0, 0.14, 1, 1))
 
 
 with files.rule_log(snakemake):  # noqa: F821

@@ -44,15 +44,23 @@ def main(sm) -> None:
     ax.scatter(L[:, dims[0]] * mm, L[:, dims[1]] * mm, s=1, c="0.8", rasterized=True,
                label="training lengths")
     others = [d for d in range(n_in) if d not in dims]
+    holds = [bool(np.all((loc["lo"][i] <= anchor) & (anchor <= loc["hi"][i])))
+             for i in range(len(loc["lo"]))]
+    cut = 0
     for i in range(len(loc["lo"])):
         on_slice = all(loc["lo"][i, d] <= anchor[d] <= loc["hi"][i, d] for d in others)
+        cut += on_slice
         lo, hi = loc["lo"][i, dims] * mm, loc["hi"][i, dims] * mm
-        ax.add_patch(Rectangle(lo, *(hi - lo), fill=False, lw=1.2 if on_slice else 0.5,
-                               ec="C3" if on_slice else "0.4", ls="-" if on_slice else ":"))
+        ax.add_patch(Rectangle(lo, *(hi - lo), fill=False, lw=1.6 if holds[i] else 0.7,
+                               ec="C3" if holds[i] else "0.3", ls="-" if on_slice else ":"))
+        if on_slice:  # the neuron's number, as in the legend of (c)
+            ax.text(*(lo + hi) / 2, str(i + 1), fontsize=6, ha="center", va="center", color="0.2")
     ax.plot(anchor[dims[0]] * mm, anchor[dims[1]] * mm, "k+", ms=10, label="slice point")
+    ax.plot([], [], color="C3", lw=1.6, label="rectangle holding the slice point")
+    ax.plot([], [], color="0.3", lw=0.7, label=f"cut by the slice (solid, {cut} of {len(holds)})")
     ax.set(xlabel=f"$l_{dims[0] + 1}$ (mm)", ylabel=f"$l_{dims[1] + 1}$ (mm)",
-           title=f"(a) {len(loc['lo'])} rectangles of output z (red: cut by the slice)")
-    ax.legend(loc="lower left", fontsize=7)
+           title=f"(a) {len(loc['lo'])} rectangles of output z")
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), fontsize=7, ncol=2)
 
     ax = axes[1]
     winner = phi.argmax(axis=1).reshape(G0.shape)
@@ -65,12 +73,13 @@ def main(sm) -> None:
 
     ax = axes[2]
     row = np.abs(grid[1] - anchor[dims[1]]).argmin()
-    cut = phi.reshape(*G0.shape, -1)[row]
-    for i in range(cut.shape[1]):
-        if cut[:, i].max() > 0.05:
-            ax.plot(grid[0] * mm, cut[:, i], lw=1)
+    line = phi.reshape(*G0.shape, -1)[row]
+    for i in range(line.shape[1]):
+        if line[:, i].max() > 0.05:
+            ax.plot(grid[0] * mm, line[:, i], lw=1, label=f"neuron {i + 1}")
     ax.set(xlabel=f"$l_{dims[0] + 1}$ (mm)", ylabel="$\\Phi_i$", ylim=(0, 1.05),
            title=f"(c) validity functions along $l_{dims[0] + 1}$")
+    ax.legend(loc="center left", bbox_to_anchor=(1.0, 0.5), fontsize=7)
     fig.suptitle(f"LoLiMoT structure, output z, paper model ({reg.n_neurons_} neurons, "
                  f"k_sigma = {reg.k_sigma:g}); other lengths fixed at the slice point", fontsize=9)
     fig.tight_layout()

@@ -22,12 +22,14 @@ def main(sm) -> None:
     ax = axes.flat[3]
     ax.set_yscale("log")
     ax.set_ylim(bottom=max(1e-3, 1e3 * np.min([lg.errors[1:].min() for lg in logs.values()])))
-    ax.legend(fontsize=7, loc="lower right")
+    # Below the panels, off the traces (each panel's lines fill its whole width).
+    fig.legend(*ax.get_legend_handles_labels(), fontsize=7, loc="lower center", ncol=3,
+               bbox_to_anchor=(0.5, 0.0))
     axes.flat[0].set_title("error components (true minus desired)", fontsize=9)
     axes.flat[3].set_title("total error", fontsize=9)
     t = logs["fk"].frame["time"].to_numpy()
     plots.finish(fig, sm.output[0], f"Fig. 13 (reproduced): helix tracking error on the MuJoCo "
-                 f"plant, {t[-1]:.0f} s")
+                 f"plant, {t[-1]:.0f} s", rect=(0, 0.08, 1, 1))
 
 
 with rule_log(snakemake):  # noqa: F821

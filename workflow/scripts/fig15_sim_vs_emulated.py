@@ -29,9 +29,10 @@ def main(sm) -> None:
     k = np.arange(len(f))
     e_fk = 1e3 * np.linalg.norm(est - emu, axis=1)
     e_sim = 1e3 * np.linalg.norm(simu - emu, axis=1)
-    bar.bar(k - 0.2, e_fk, width=0.4, color="C2", label=f"|FK - emulated|, max {e_fk.max():.2f}")
+    bar.bar(k - 0.2, e_fk, width=0.4, color="C2",
+            label=f"|FK - emulated|, max {e_fk.max():.2f} mm")
     bar.bar(k + 0.2, e_sim, width=0.4, color="C0",
-            label=f"|simulation - emulated|, max {e_sim.max():.2f}")
+            label=f"|simulation - emulated|, max {e_sim.max():.2f} mm")
     bar.set_xlabel("grid point")
     bar.set_ylabel("distance (mm)")
     bar.legend(fontsize=7)

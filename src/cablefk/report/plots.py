@@ -39,13 +39,16 @@ def close(fig) -> None:
     plt.close(fig)
 
 
-def finish(fig, path: str | Path, title: str, fontsize: float = 10) -> None:
+def finish(fig, path: str | Path, title: str, fontsize: float = 10,
+           rect: tuple[float, float, float, float] | None = None) -> None:
     """Title ``fig``, lay it out tightly, save it as PNG (:func:`cablefk.files.save_figure`).
 
-    The end of every rule script that draws one figure with a ``suptitle``.
+    The end of every rule script that draws one figure with a ``suptitle``. ``rect``: the
+    part of the figure (left, bottom, right, top, as fractions) the axes are laid out in, to
+    leave room for a figure legend.
     """
     fig.suptitle(title, fontsize=fontsize)
-    fig.tight_layout()
+    fig.tight_layout(rect=rect)
     files.save_figure(fig, path)
     close(fig)
 

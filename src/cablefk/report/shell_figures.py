@@ -125,7 +125,10 @@ def draw_intersection_3d(ax, robot, lengths, pose, points, grid_points) -> None:
     ax.set_ylabel("y (m)")
     ax.set_zlabel("z (m)")
     ax.view_init(elev=12, azim=-55)
-    ax.legend(loc="upper left", fontsize=6)
+    for axis in (ax.xaxis, ax.yaxis, ax.zaxis):  # a 6 cm box: more ticks run together
+        axis.set_major_locator(plots.plt.MaxNLocator(3))
+    # No legend here: the figure's one legend, below both panels (off the data), holds these
+    # entries (Fig. 5's script).
 
 
 def draw_intersection_slice(ax, robot, lengths, points, slice_points, grid_points) -> None:
@@ -159,4 +162,6 @@ def draw_intersection_slice(ax, robot, lengths, points, slice_points, grid_point
     ax.set_xlabel("x (m)")
     ax.set_ylabel("z (m)")
     ax.set_title(f"vertical slice y = {y:.4f} m (red: inside all {n} shells)", fontsize=8)
-    ax.legend(loc="upper right", fontsize=6)
+    ax.xaxis.set_major_locator(plots.plt.MaxNLocator(6))  # the labels stay apart
+    # No legend here: the slice's colour fills the whole panel, a legend inside covers data;
+    # its entries are in the figure legend below the panels (Fig. 5's script).
