@@ -39,7 +39,7 @@ reproduce: $(STAMP)
 	$(BIN)/snakemake --cores 1 --configfile config.yaml --report reports/report.html
 
 # Two tiers: `make test-fast` runs the unit and property tests (not the smoke pipeline runs,
-# marked slow; ~15 s); `make test` runs everything, and requires the compiled FK kernel
+# marked slow); `make test` runs lint, then everything, and requires the compiled FK kernel
 # (CABLEFK_REQUIRE_EXTENSION=1: here a C compiler is part of the set-up), as .ci/run does.
 # Did the rebuild reproduce the committed results? Compares reports/ and figures/ with git
 # HEAD (REV=<revision>, or AGAINST=<folder> holding reports/ and figures/) within the

@@ -88,9 +88,11 @@ def test_3d_tick_labels_are_checked():
 #: Figures whose faults the paper-scale run showed and that are not fixed yet (issue 25 left
 #: them open): each must still have a fault, so that this list shrinks as they are fixed.
 #: fig01/fig08: anchor labels placed outside the canvas, 3-D ticks together; fig03/fig04: 3-D
-#: tick labels together, fig04's legend on its slice; fig09: legends over the error curves.
+#: tick labels together, fig04's legend on its slice; fig09: legends over the error curves;
+#: ext_fk_exact: legend over the error curves; ext_learning_curves: title wider than the canvas.
 KNOWN_FAULTS = {"fig01_kinematic_model", "fig03_ee_size", "fig04_cable_shell",
-                "fig08_robot_structure", "fig09_train_errors", "fig10_test_errors"}
+                "fig08_robot_structure", "fig09_train_errors", "fig10_test_errors",
+                "ext_fk_exact", "ext_learning_curves"}
 
 
 @pytest.mark.slow

@@ -115,6 +115,8 @@ def _covers(bbox, kind: str, path) -> bool:
 
 def problems(fig) -> list[str]:
     """One line per layout fault of ``fig`` (drawn here at its own dpi)."""
+    from matplotlib.transforms import Bbox
+
     fig.canvas.draw()
     ticks = _drawn_ticks(fig)
     fig.canvas.draw()
@@ -142,8 +144,12 @@ def problems(fig) -> list[str]:
                            f"tick labels {pairs[0][0]!r} and {pairs[0][1]!r} overlap "
                            f"({len(pairs)} overlapping pair(s))")
     for legend, axes in _legends(fig):
-        box = legend.get_window_extent(renderer)
+        whole = legend.get_window_extent(renderer)
         for ax in axes:
+            # Data is clipped to its axes: only the part of the legend inside them can cover it.
+            box = Bbox.intersection(whole, ax.bbox)
+            if box is None or box.width <= 0 or box.height <= 0:
+                continue
             covered = [kind for kind, path in _data_paths(ax, renderer) if _covers(box, kind, path)]
             if covered:
                 labels = [t.get_text() for t in legend.get_texts()][:2]

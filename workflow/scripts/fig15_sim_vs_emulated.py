@@ -35,7 +35,7 @@ def main(sm) -> None:
             label=f"|simulation - emulated|, max {e_sim.max():.2f} mm")
     bar.set_xlabel("grid point")
     bar.set_ylabel("distance (mm)")
-    bar.legend(fontsize=7)
+    bar.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2)  # off the bars
     bar.set_title("position differences per point", fontsize=9)
     plots.finish(fig, sm.output[0], "Fig. 15 (EMULATED, not hardware): FK model and simulation "
                  "against the emulated robot at points across the workspace")
