@@ -25,6 +25,8 @@ rule certificates:
         log_path("certificates"),
     benchmark:
         bench("certificates")
+    conda:
+        "../envs/cablefk.yaml"
     script:
         "../scripts/certificates.py"
 
@@ -44,6 +46,8 @@ rule uniqueness_certificates:
         log_path("uniqueness_certificates"),
     benchmark:
         bench("uniqueness_certificates")
+    conda:
+        "../envs/cablefk.yaml"
     script:
         "../scripts/uniqueness_certificates.py"
 
@@ -69,6 +73,8 @@ rule performance_certify:
         log_path("performance_certify"),
     benchmark:
         bench("performance_certify")
+    conda:
+        "../envs/cablefk.yaml"
     script:
         "../scripts/performance_certify.py"
 
@@ -85,6 +91,8 @@ rule performance_certificates_figure:
         log_path("performance_certificates_figure"),
     benchmark:
         bench("performance_certificates_figure")
+    conda:
+        "../envs/cablefk.yaml"
     script:
         "../scripts/performance_certificates_figure.py"
 
