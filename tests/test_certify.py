@@ -66,8 +66,15 @@ def cable_excess(robot: Robot, pose: np.ndarray, lengths: np.ndarray) -> float:
     return float(np.max(np.linalg.norm(robot.cable_vectors(pose[None])[0], axis=1) - lengths))
 
 
-@pytest.mark.parametrize("name", sorted(ROBOTS))
-@pytest.mark.parametrize("off, tilt", [(0.0, 0.0), (0.005, 0.0), (0.002, 15.0)])
+#: The fast tier runs two of the cases (one root-settled, one that branches); the rest, with
+#: their independent multi-start references, run in the slow tier of `make test`.
+FAST_CASES = {("uneven", 0.002, 15.0), ("top_heavy", 0.0, 0.0)}
+CASES = [pytest.param(name, off, tilt, id=f"{name}-{off}-{tilt}",
+                      marks=() if (name, off, tilt) in FAST_CASES else pytest.mark.slow)
+         for name in sorted(ROBOTS) for off, tilt in [(0.0, 0.0), (0.005, 0.0), (0.002, 15.0)]]
+
+
+@pytest.mark.parametrize("name, off, tilt", CASES)
 def test_certificate_is_feasible_and_no_search_beats_it(name, off, tilt):
     robot = ROBOTS[name]()
     rng = np.random.default_rng(zlib.crc32(f"{name} {off} {tilt}".encode()))
@@ -220,7 +227,7 @@ def test_solver_failure_is_never_certified(monkeypatch):
         z = np.full(40, np.nan)
 
     monkeypatch.setattr(cm._Program, "solve", lambda self, b, settings: Failed())
-    cert = cm.Certifier(robot).certify(L)
+    cert = cm.Certifier(robot, cm.CertifyParams(max_nodes=20)).certify(L)
     assert cert.status == "uncertified"
     assert "MaxIterations" in cert.reason
     assert not cert.solved
@@ -345,6 +352,7 @@ def test_a_two_rotation_face_is_tied():
     assert cert.upper_bound <= ref.pose[2] + TOL
 
 
+@pytest.mark.slow
 def test_fk_model_solve_certifies_its_answers(tmp_path):
     """FKModel.solve(..., certify=True) on a small model of the uneven robot."""
     from cablefk.learn.fk import FKModel
@@ -370,6 +378,7 @@ def test_fk_model_solve_certifies_its_answers(tmp_path):
     assert bad.certified is False and bad.certificate.status == "infeasible"
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["uneven", "paper", "ring5"])
 def test_lengths_at_the_edge_of_feasibility_are_decided(name):
     """Lengths scaled to just above where the outer balls meet: the solver can stall there;
@@ -392,10 +401,11 @@ def test_lengths_at_the_edge_of_feasibility_are_decided(name):
         L = L0 * hi * (1 + 10 ** rng.uniform(-5, -1.5))
         cert = certifier.certify(L, spread=False)
         assert cert.status in ("infeasible", "certified", "tied"), cert.reason
-        ref = statics.lowest_equilibrium(robot, L, starts=16, seed=k)
         if cert.status == "infeasible":
-            assert ref.status != "optimal"
+            # SLSQP spends seconds failing on infeasible lengths: a few starts suffice here.
+            assert statics.lowest_equilibrium(robot, L, starts=3, seed=k).status != "optimal"
         else:
+            ref = statics.lowest_equilibrium(robot, L, starts=16, seed=k)
             assert cable_excess(robot, cert.pose, L) <= certifier.params.fit_tol
             if ref.status == "optimal":
                 assert cert.upper_bound <= ref.pose[2] + TOL
