@@ -409,3 +409,43 @@ def test_lengths_at_the_edge_of_feasibility_are_decided(name):
             assert cable_excess(robot, cert.pose, L) <= certifier.params.fit_tol
             if ref.status == "optimal":
                 assert cert.upper_bound <= ref.pose[2] + TOL
+
+
+def test_split_children_tile_their_parent():
+    """Branching loses no rotation: the two children cover the parent box and meet only on
+    the cut, whatever the relaxed quaternion."""
+    rng = np.random.default_rng(8)
+    for _ in range(200):
+        lo = rng.uniform(-1, 0.5, 4)
+        hi = lo + rng.uniform(0.01, 0.5, 4)
+        info = None if rng.random() < 0.3 else (rng.uniform(lo, hi), rng.uniform(0, 0.1, 4))
+        (l1, h1), (l2, h2) = cm._split(lo, hi, info)
+        u = int(np.flatnonzero((h1 != hi) | (l2 != lo))[0])
+        assert np.all(l1 == lo) and np.all(h2 == hi)
+        assert h1[u] == l2[u] and lo[u] < h1[u] < hi[u]
+        others = np.arange(4) != u
+        assert np.all(h1[others] == hi[others]) and np.all(l2[others] == lo[others])
+
+
+def test_a_polished_pose_that_does_not_fit_is_never_certified(monkeypatch):
+    """A polish that returns a pose overstretching its cables (a broken refinement) gives no
+    upper bound: the certificate must not pass it off."""
+    from cablefk.physics import exact
+
+    robot = paper_robot()
+    L = robot.ik(np.array([[0.01, 0.0, -0.1, 0.0, 0.0, 0.0]]))[0]
+    real = exact.solve_one
+
+    def lifted(*args, **kwargs):
+        out = real(*args, **kwargs)
+        # 1 mm sideways: some cables overstretched, others slack
+        return None if out is None else out._replace(pose=out.pose + [1e-3, 0, 0, 0, 0, 0])
+
+    monkeypatch.setattr(exact, "solve_one", lifted)
+    monkeypatch.setattr(exact, "solve_exact", lambda *a, **k: {
+        "pose": np.full((1, 6), np.nan), "tension": np.full((1, 4), np.nan),
+        "taut": np.zeros((1, 4), bool), "residual": np.full(1, np.nan),
+        "status": np.array(["failed"])})
+    cert = cm.Certifier(robot, cm.CertifyParams(max_nodes=5)).certify(L)
+    assert not cert.solved
+    assert np.all(np.isnan(cert.pose)) or cable_excess(robot, cert.pose, L) <= 1e-7
