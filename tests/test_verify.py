@@ -11,6 +11,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from cablefk import files
 from cablefk.report import verify
@@ -305,3 +307,106 @@ def test_noise_level_data_changes_do_not_change_a_figure(tmp_path):
         files.save_figure(_path_figure(noise, seed=k), path)
         digests.add(path.read_bytes())
     assert len(digests) == 1
+
+
+# --------------------------------------------------------------------------- properties
+# Properties of a verifier that must not become lenient (issue 24): each change below must
+# make verify fail, whatever the values.
+
+_finite = st.floats(min_value=-1e6, max_value=1e6, allow_nan=False, allow_infinity=False)
+_rtol = st.floats(min_value=1e-6, max_value=0.5)
+
+
+def _keyed_spec(spec: verify.Spec, key=("case",), **tol) -> verify.Spec:
+    """The committed spec plus reports/k.csv keyed by ``key`` (and a column tolerance)."""
+    fspec = verify.FileSpec(key=tuple(key), columns={"v": verify.Tolerance(**tol)} if tol else {})
+    return dataclasses.replace(spec, files={"reports/k.csv": fspec, **spec.files})
+
+
+@given(committed=_finite, rtol=_rtol, inside=st.floats(0.0, 0.99), outside=st.floats(1.01, 3.0))
+def test_relative_tolerance_scales_by_the_committed_value(committed, rtol, inside, outside):
+    """``|ours - committed| <= rtol |committed|``: the bound is the committed value's, so a
+    rebuild that grew by more than rtol of it fails even though rtol of *ours* would allow it
+    (and one that shrank by less passes though rtol of ours would not)."""
+    tol = verify.Tolerance(rtol=rtol)
+    bound = rtol * abs(committed)
+    for sign in (1.0, -1.0):
+        assert tol.allows(committed + sign * inside * bound, committed)
+        if bound > 1e-9 * max(1.0, abs(committed)):
+            assert not tol.allows(committed + sign * outside * bound, committed)
+
+
+@pytest.mark.parametrize(("ours", "committed", "ok"), [
+    (110.5, 100.0, False),   # within 10 % of ours (11.05), not of the committed value (10)
+    (90.5, 100.0, True),     # within 10 % of the committed value (10), not of ours (9.05)
+    (-110.5, -100.0, False), (-90.5, -100.0, True), (0.05, 0.0, False)])
+def test_relative_tolerance_is_asymmetric_in_ours_and_committed(spec, ours, committed, ok):
+    spec = _keyed_spec(spec, rtol=0.1)
+    theirs = table(case=["a"], v=[committed])
+    mine = table(case=["a"], v=[ours])
+    assert (diffs(mine, theirs, spec, "reports/k.csv") == []) is ok
+
+
+@given(n=st.integers(1, 6), data=st.data())
+@settings(max_examples=40, deadline=None)
+def test_key_rows_extra_missing_or_duplicated_fail(spec, n, data):
+    """Rows are matched by key: a row added, dropped or duplicated (in either table, with
+    equal or other values) must each be a difference."""
+    values = data.draw(st.lists(_finite, min_size=n, max_size=n))
+    committed = table(case=[f"r{i}" for i in range(n)], v=values)
+    kspec = _keyed_spec(spec)
+    assert diffs(committed.copy(), committed, kspec, "reports/k.csv") == []
+    j = data.draw(st.integers(0, n - 1))
+    dup = pd.concat([committed, committed.iloc[[j]]], ignore_index=True)
+    extra = pd.concat([committed, table(case=["new"], v=[1.0])], ignore_index=True)
+    missing = committed.drop(index=j).reset_index(drop=True)
+    for ours, theirs in ((dup, committed), (committed, dup), (extra, committed),
+                         (missing, committed), (committed, extra)):
+        assert diffs(ours, theirs, kspec, "reports/k.csv"), (ours, theirs)
+        # the same without a declared key (the first text column, or row positions)
+        assert diffs(ours, theirs, spec, "reports/other.csv"), (ours, theirs)
+
+
+def test_a_duplicated_key_row_is_named(spec):
+    kspec = _keyed_spec(spec)
+    committed = table(case=["a", "b"], v=[1.0, 2.0])
+    ours = table(case=["a", "b", "b"], v=[1.0, 2.0, 2.0])
+    (d,) = diffs(ours, committed, kspec, "reports/k.csv")
+    assert (d.row, d.ours, d.committed) == ("b", "2 rows", "1 row")
+    (d,) = diffs(committed, ours, kspec, "reports/k.csv")
+    assert (d.row, d.ours, d.committed) == ("b", "1 row", "2 rows")
+
+
+@given(column=st.sampled_from(["case", "max_error_mm", "n", "rms"]),
+       change=st.sampled_from(["drop", "rename", "add"]))
+@settings(max_examples=20, deadline=None)
+def test_changed_columns_fail(spec, column, change):
+    committed = base()
+    if change == "drop":
+        ours = committed.drop(columns=[column])
+    elif change == "rename":
+        ours = committed.rename(columns={column: column + "_2"})
+    else:
+        ours = committed.assign(**{column + "_extra": 1.0})
+    assert diffs(ours, committed, spec)
+    assert diffs(committed, ours, spec)
+
+
+@pytest.mark.parametrize("which", ["new", "missing"])
+def test_an_extra_or_a_missing_file_fails_verify(tmp_path, which):
+    """A file only in ours (new) or only in the committed tree (missing) is a failure, of
+    every kind (table, figure, text), and makes the command exit 1."""
+    for name, data in (("reports/extra.csv", b"a,b\n1,2\n"), ("figures/extra.png", b"png"),
+                       ("reports/extra.json", b"{}")):
+        root = tmp_path / which / name.replace("/", "_")
+        ours, ref = root / "ours", root / "ref"
+        write_tree(ours, {"reports/t.csv": base()}, {})
+        write_tree(ref, {"reports/t.csv": base()}, {})
+        write_tree(ours if which == "new" else ref, {}, {name: data})
+        spec = verify.load_spec(SPEC_PATH)
+        results = verify.compare_trees(verify.DirTree(ours, ["reports", "figures"]),
+                                       verify.DirTree(ref, ["reports", "figures"]), spec)
+        (res,) = [r for r in results if r.name == name]
+        assert res.status == which and res.failed
+        args = ["--spec", str(SPEC_PATH), "--ours", str(ours), "--against", str(ref)]
+        assert verify.main(args) == 1

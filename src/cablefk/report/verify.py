@@ -23,6 +23,7 @@ import math
 import re
 import subprocess
 import sys
+from collections import Counter
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any, Protocol
@@ -249,8 +250,10 @@ def compare_tables(ours: pd.DataFrame, committed: pd.DataFrame, name: str,
     out += [Difference("-", str(c), "present", "absent", "no extra columns")
             for c in ours.columns if c not in committed.columns]
     key = _pick_key(committed, ours, fspec.key)
-    ours_rows = dict(zip(_keys(ours, key), ours.to_dict("records"), strict=True))
-    committed_rows = dict(zip(_keys(committed, key), committed.to_dict("records"), strict=True))
+    ours_keys, committed_keys = _keys(ours, key), _keys(committed, key)
+    out += _duplicated_keys(ours_keys, committed_keys)
+    ours_rows = dict(zip(ours_keys, ours.to_dict("records"), strict=True))
+    committed_rows = dict(zip(committed_keys, committed.to_dict("records"), strict=True))
     for label in committed_rows.keys() - ours_rows.keys():
         if not spec.timing_rows.search(label):
             out.append(Difference(label, "-", "absent", "present", "row must exist"))
@@ -269,6 +272,20 @@ def compare_tables(ours: pd.DataFrame, committed: pd.DataFrame, name: str,
             if diff:
                 out.append(Difference(label, str(col), _text(orow[col]), _text(crow[col]), diff))
     return out
+
+
+def _duplicated_keys(ours: Sequence[str], committed: Sequence[str]) -> list[Difference]:
+    """A key shared by several rows of either table: rows are matched by key, so a duplicate
+    would otherwise hide all but one of its rows (a row duplicated by a rebuild, or a committed
+    row that a rebuild lost among duplicates)."""
+    mine, theirs = Counter(ours), Counter(committed)
+
+    def rows(n: int) -> str:
+        return f"{n} row" if n == 1 else f"{n} rows"
+
+    return [Difference(label, "-", rows(mine[label]), rows(theirs[label]), "key must be unique")
+            for label in sorted(mine.keys() | theirs.keys())
+            if mine[label] > 1 or theirs[label] > 1]
 
 
 def _cell_difference(ours: Any, committed: Any, tol: Tolerance) -> str:
