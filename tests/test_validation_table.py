@@ -50,3 +50,34 @@ def test_notes_list_the_failing_samples():
     assert text.startswith("Dataset: 5 rows, 3 converged (validated), 2 kept.")
     assert "within 0.1 mm" in text and "(0.05 N)" in text
     assert text.endswith("Failing samples (2): 11, 12.")
+
+
+# The goals scale with the weight (sample_errors' and summary's docstrings: "tension goal as a
+# fraction of the weight"): a sample whose tension error is 0.6 % of the weight passes on a
+# 0.05 N, a 5 N and a 500 N robot alike, and one at 1.5 % fails on each.
+@pytest.mark.parametrize("weight", [0.05, 5.0, 500.0])
+def test_the_tension_goal_scales_with_the_weight(weight):
+    res = {"status": np.array(["optimal", "optimal"]),
+           "position_error_m": np.array([1e-5, 1e-5]),
+           "tension_error_n": np.array([0.006, 0.015]) * weight,
+           "n_taut_socp": np.array([2, 2]),
+           "taut": np.ones((2, 2), bool), "tension": np.full((2, 2), weight / 2)}
+    e = validation.sample_errors(np.array([0, 1]), res, np.full((2, 2), weight / 2),
+                                 np.ones(2, bool), weight, POS_TOL, FRAC)
+    assert e["fails"].tolist() == [False, True]
+    table = validation.summary(e, {"all": np.ones(2, bool)}, weight, POS_TOL, FRAC)
+    row = table.iloc[0]
+    assert row["tension_within_tol_pct"] == pytest.approx(50.0)
+    assert row["tension_max_pct_of_weight"] == pytest.approx(1.5)
+    assert row["failing"] == 1
+    assert f"({FRAC * weight:.4g} N)" in validation.notes(e, 2, 2, 2, "cvxpy", weight,
+                                                          POS_TOL, FRAC)
+
+
+def test_a_good_sample_of_a_5_newton_robot_passes():
+    res = {"status": np.array(["optimal"]), "position_error_m": np.array([5e-5]),
+           "tension_error_n": np.array([0.04]), "n_taut_socp": np.array([3]),
+           "taut": np.ones((1, 3), bool), "tension": np.ones((1, 3))}
+    e = validation.sample_errors(np.array([7]), res, np.ones((1, 3)), np.ones(1, bool),
+                                 5.0, POS_TOL, FRAC)
+    assert not e["fails"].item()  # 0.04 N is within 1 % of 5 N
