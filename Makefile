@@ -5,7 +5,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 CORES  ?= all
 
-.PHONY: reproduce verify smoke-reference test test-fast test-slurm mutation lint report clean-results venv
+.PHONY: reproduce verify smoke-reference test test-fast test-slurm mutation mutation-c lint report clean-results venv
 
 venv: $(STAMP)
 
@@ -86,3 +86,9 @@ mutation: $(STAMP) requirements-mutation.lock
 	$(BIN)/python -m pip install --quiet --progress-bar off -r requirements-mutation.lock
 	OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 nice -n 15 $(BIN)/mutmut run --max-children $(MUTATION_JOBS) $(MUTANTS)
 	$(BIN)/python tests/mutation_score.py mutants
+	$(MAKE) mutation-c
+
+# The C exact FK (physics/_exactfk.c) through the differential test: hand-written mutants,
+# each built into a temporary copy of src/ (tests/mutation_c.py; ~10 s a mutant).
+mutation-c: $(STAMP)
+	OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 nice -n 15 $(BIN)/python tests/mutation_c.py
