@@ -21,12 +21,17 @@ differ:
 - when the heights tie but the positions differ by more than ``exact.AGREE`` (two distinct
   minima tied in height within ``HEIGHT_TIE``: which is kept depends on noise-level height
   differences) only the heights are compared; such ties are counted and must stay rare;
-- **neutral** answers (a family of minima: the angles are not set by the lengths): position
-  only (:data:`POS_TOL`), the representative's angles may differ within the family;
+- **neutral** answers (a family of minima: the angles are not set by the lengths): the paths
+  may land on different members of the family, so the landed pose is not compared; the
+  returned representative (the family's most level pose) is a function of the family alone,
+  and is compared like an exact pose (position, rotation within :data:`ANGLE_TOL`; measured
+  3e-8 rad apart at most);
 - exact answers of the same minimum: position within :data:`POS_TOL`, the rotation within
   :data:`ANGLE_TOL`, tensions within :data:`TENSION_TOL` of the weight, taut sets equal;
 - infeasible: both NaN poses; failed: the compiled path hands those to the numpy path, so
-  they are equal by construction.
+  they are equal by construction; hence also: the compiled loop itself (``_exactfk.solve``,
+  before that hand-over) may leave at most :data:`RESCUED` of the queries failed, or a
+  compiled bug that fails every query would pass as "equal".
 
 Catching a wrong corroboration (the planted bug of issue 24: the trust radius tested on the
 wrong distance, so the compiled path skipped the guards for an estimate > 2 cm off and
@@ -34,9 +39,10 @@ answered "exact" at a minimum 1.16 mm higher; it showed once in 12,000 plain ran
 Plain random queries rarely hit it, since it needs lengths with two minima, an estimate in
 the basin of the higher one, and a settler start that agrees with it. :data:`TRAPS` are such
 length sets of the uneven robot with their higher minimum; the fast tier draws estimates
-1-5 cm and 10-30 deg around that higher minimum, most of them beyond the trust radius (about
-40 % of them expose the planted bug; measured with that bug emulated by a huge position trust
-radius). The full sweep (``-m slow``) runs thousands of plain random queries per robot.
+around that higher minimum, most of them beyond the trust radius in position (1-5 cm, 10-30
+deg) or in angle (0.2-1.8 cm, 50-80 deg): about 40 % of them expose the planted bug (measured
+with it emulated by a huge position trust radius), 36 % a trust angle that is not tested.
+The full sweep (``-m slow``) runs thousands of plain random queries per robot.
 """
 
 from __future__ import annotations
@@ -59,6 +65,9 @@ pytestmark = pytest.mark.skipif(exact.BACKEND != "c", reason="the compiled exten
 Z_TOL = 1e-9
 #: Position, rotation (rad) and tension (fraction of the weight) agreement of one minimum.
 POS_TOL, ANGLE_TOL, TENSION_TOL = 1e-8, 1e-6, 1e-6
+#: Largest share of queries the compiled loop may leave to the numpy path (``"failed"`` there,
+#: solved by the numpy path).
+RESCUED = 0.02
 
 #: Length sets (m) of ``tests.conftest.uneven_robot`` with two strict minima, and the higher
 #: one (pose, m and rad), whose basin holds both the estimate and the settler's start. Found
@@ -134,13 +143,18 @@ def random_queries(robot: Robot, count: int, seed: int, tight: int
 
 
 def trap_queries(per_trap: int, seed: int) -> tuple[np.ndarray, np.ndarray]:
-    """Queries of :data:`TRAPS`: estimates 1-5 cm and 10-30 deg around the higher minimum,
-    each set's lengths also perturbed by up to 0.2 mm (a neighbourhood of the trap)."""
+    """Queries of :data:`TRAPS` around the higher minimum: two in three estimates 1-5 cm and
+    10-30 deg off (mostly beyond the position part of the trust radius), one in three 0.2-1.8
+    cm and 50-80 deg off (within the position part, beyond the angle part, 45 deg); every
+    other query's lengths perturbed by up to 0.2 mm (a neighbourhood of the trap)."""
     rng = np.random.default_rng(seed)
     L = np.repeat(np.array([t[0] for t in TRAPS]), per_trap, axis=0)
     high = np.repeat(np.array([t[1] for t in TRAPS]), per_trap, axis=0)
     jitter = rng.uniform(-2e-4, 2e-4, L.shape) * (np.arange(len(L)) % 2 == 1)[:, None]
-    return L + jitter, _off(high, rng)
+    est = _off(high, rng)
+    turned = np.arange(len(L)) % 3 == 2
+    est[turned] = _off(high[turned], rng, cm=(0.2, 1.8), deg=(50.0, 80.0))
+    return L + jitter, est
 
 
 def assert_same_answers(robot: Robot, c: dict, py: dict, max_ties: float = 0.01) -> dict:
@@ -160,9 +174,10 @@ def assert_same_answers(robot: Robot, c: dict, py: dict, max_ties: float = 0.01)
     same = solved & ~tied
     far = np.flatnonzero(same & ~(dpos <= POS_TOL))
     assert far.size == 0, f"positions differ at rows {far[:10]}: {dpos[far[:10]]} m"
-    strict = same & (status == "exact")
-    turn = rotation_angle(np.swapaxes(rotation(c["pose"][strict, 3:]), 1, 2)
-                          @ rotation(py["pose"][strict, 3:]))
+    # Exact: one rotation. Neutral: the representative of the family (its most level pose, a
+    # function of the family, not of the member a path landed on: measured within 3e-8 rad).
+    turn = rotation_angle(np.swapaxes(rotation(c["pose"][same, 3:]), 1, 2)
+                          @ rotation(py["pose"][same, 3:]))
     assert np.all(turn <= ANGLE_TOL), f"rotations differ by up to {turn.max()} rad"
     np.testing.assert_allclose(c["tension"][same], py["tension"][same],
                                atol=TENSION_TOL * robot.weight)
@@ -176,8 +191,24 @@ def assert_same_answers(robot: Robot, c: dict, py: dict, max_ties: float = 0.01)
             "failed": int((status == "failed").sum())}
 
 
+def raw_compiled_failures(robot: Robot, L: np.ndarray, est: np.ndarray) -> np.ndarray:
+    """``(m,)`` bool: rows the compiled loop itself leaves failed (``solve_exact`` then hands
+    them to the numpy path, which hides a compiled bug that makes every query fail)."""
+    m, n = L.shape
+    pose, ten, taut, res, code = (np.empty((m, 6)), np.empty((m, n)), np.empty((m, n)),
+                                  np.empty(m), np.empty(m))
+    exact._exactfk.solve(exact.compiled_setup(robot), np.ascontiguousarray(L, dtype=float),
+                         np.ascontiguousarray(est, dtype=float), pose, ten, taut, res, code)
+    return code == exact.STATUSES.index("failed")
+
+
 def _both(robot: Robot, L: np.ndarray, est: np.ndarray) -> tuple[dict, dict]:
-    return exact.solve_exact(robot, L, est, "c"), exact.solve_exact(robot, L, est, "numpy")
+    c, py = exact.solve_exact(robot, L, est, "c"), exact.solve_exact(robot, L, est, "numpy")
+    # The compiled loop answers nearly every query itself: rows it leaves failed where the
+    # numpy path does not are at most RESCUED of them (measured: 1 in 1,500).
+    rescued = raw_compiled_failures(robot, L, est) & (py["status"] != "failed")
+    assert rescued.sum() <= RESCUED * len(L), f"{rescued.sum()} of {len(L)} rescued"
+    return c, py
 
 
 def test_trap_queries_reach_the_lower_minimum_on_both_paths():
@@ -200,6 +231,29 @@ def test_random_queries_agree_seeded_subset(name):
     assert counts["solved"] > 0.6 * len(L) and counts["infeasible"] > 0
 
 
+def _light(robot: Robot, mass: float = 1e-6) -> Robot:
+    """The same robot at another mass (1 mg): its equilibria are the same poses, tensions
+    scale with the weight, so every tolerance on tensions or curvature must scale too."""
+    return Robot(anchors=robot.anchors, attachments=robot.attachments, mass=mass,
+                 inertia=np.asarray(robot.inertia) * mass / robot.mass, gravity=robot.gravity)
+
+
+@pytest.mark.parametrize("name", ["paper", "uneven"])
+def test_a_1_mg_robot_has_the_answers_of_the_heavy_one_on_both_paths(name):
+    heavy = ROBOTS[name]()
+    light = _light(heavy)
+    L, est = random_queries(heavy, 80, seed=2450 + sorted(ROBOTS).index(name), tight=0)
+    c, py = _both(light, L, est)
+    assert_same_answers(light, c, py)
+    ref = exact.solve_exact(heavy, L, est, "c")
+    np.testing.assert_array_equal(c["status"], ref["status"])
+    solved = np.isin(ref["status"], ("exact", "neutral"))
+    np.testing.assert_allclose(c["pose"][solved], ref["pose"][solved], atol=1e-7)
+    np.testing.assert_array_equal(c["taut"][solved], ref["taut"][solved])
+    np.testing.assert_allclose(c["tension"][solved] * heavy.weight / light.weight,
+                               ref["tension"][solved], atol=1e-6 * heavy.weight)
+
+
 def test_estimates_beyond_the_trust_radius_run_the_guards():
     """Beyond the trust radius the answer is that of the guarded solve (corroboration may
     only skip guards near the estimate): compiled and numpy with the guards forced."""
@@ -212,7 +266,9 @@ def test_estimates_beyond_the_trust_radius_run_the_guards():
         forced = exact.solve_exact(robot, L, est, "c")
     finally:
         exact.TRUST_RADIUS = trust
-    found = np.linalg.norm(c["pose"][:, :3] - est[:, :3], axis=1) > trust[0]
+    turn = rotation_angle(np.swapaxes(rotation(c["pose"][:, 3:]), 1, 2) @ rotation(est[:, 3:]))
+    found = (np.linalg.norm(c["pose"][:, :3] - est[:, :3], axis=1) > trust[0]) | (
+        (turn > trust[1]) & (c["status"] == "exact"))
     assert found.sum() > 10
     np.testing.assert_allclose(c["pose"][found, 2], forced["pose"][found, 2], atol=Z_TOL)
 
