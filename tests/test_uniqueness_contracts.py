@@ -57,3 +57,27 @@ def test_a_minimum_within_the_height_tolerance_is_tied():
     assert row["basin_share_lowest"] == pytest.approx(1.0)
     # The tied minima have different COMs: the position is not unique.
     assert not row["lowest_position_unique"]
+
+
+def test_a_rest_at_the_higher_minimum_is_at_another_minimum_not_at_the_lowest(reference):
+    """``_releases``: a rest is at the lowest when it is at a minimum *tied with* the lowest;
+    at the higher minimum (2.66 mm above, not tied) it is 'at another minimum'."""
+    from .test_workspace import _FixedSettler
+
+    robot = uneven_robot()
+    higher = reference.minima[1]
+    tied = np.array([True, False])
+    cfg = uniqueness.UniquenessSettings(releases=3, match_tol=5e-4)
+    out = uniqueness._releases(robot, LENGTHS, reference, tied, np.random.default_rng(0), cfg,
+                               _FixedSettler(higher))
+    assert out["n_release_converged"] == 3
+    assert out["n_release_at_lowest"] == 0
+    assert out["n_release_at_other_minimum"] == 3
+    assert out["n_release_at_lowest_position"] == 0
+    # the distance to the lowest (the tied minima), not to the nearest minimum
+    far = statics.pose_distance(robot, higher, reference.minima[:1])[0]
+    assert out["release_max_distance_m"] == pytest.approx(far)
+    assert far > 10 * cfg.match_tol
+    at_lowest = uniqueness._releases(robot, LENGTHS, reference, tied, np.random.default_rng(0),
+                                     cfg, _FixedSettler(reference.minima[0]))
+    assert at_lowest["n_release_at_lowest"] == 3 and at_lowest["n_release_at_other_minimum"] == 0

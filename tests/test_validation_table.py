@@ -81,3 +81,21 @@ def test_a_good_sample_of_a_5_newton_robot_passes():
     e = validation.sample_errors(np.array([7]), res, np.ones((1, 3)), np.ones(1, bool),
                                  5.0, POS_TOL, FRAC)
     assert not e["fails"].item()  # 0.04 N is within 1 % of 5 N
+
+
+def test_summary_statistics_are_the_max_p99_and_median():
+    """The summary's columns by their names: largest, 99th percentile, median (mm and N)."""
+    n = 200
+    res = {"status": np.array(["optimal"] * n), "position_error_m": np.arange(n) * 1e-6,
+           "tension_error_n": np.arange(n)[::-1] * 1e-4, "n_taut_socp": np.full(n, 4),
+           "taut": np.ones((n, 2), bool), "tension": np.ones((n, 2))}
+    e = validation.sample_errors(np.arange(n), res, np.ones((n, 2)), np.ones(n, bool),
+                                 WEIGHT, POS_TOL, FRAC)
+    row = validation.summary(e, {"all": np.ones(n, bool)}, WEIGHT, POS_TOL, FRAC).iloc[0]
+    pos_mm, ten = np.arange(n) * 1e-3, np.arange(n) * 1e-4
+    assert row["position_max_mm"] == pytest.approx(pos_mm.max())
+    assert row["position_p99_mm"] == pytest.approx(np.percentile(pos_mm, 99))
+    assert row["position_median_mm"] == pytest.approx(np.median(pos_mm))
+    assert row["tension_max_n"] == pytest.approx(ten.max())
+    assert row["tension_p99_n"] == pytest.approx(np.percentile(ten, 99))
+    assert row["tension_median_n"] == pytest.approx(np.median(ten))

@@ -410,3 +410,27 @@ def test_an_extra_or_a_missing_file_fails_verify(tmp_path, which):
         assert res.status == which and res.failed
         args = ["--spec", str(SPEC_PATH), "--ours", str(ours), "--against", str(ref)]
         assert verify.main(args) == 1
+
+
+@pytest.mark.parametrize("name", ["reports/notes.txt", "reports/x.json", "reports/headline.md"])
+def test_a_text_file_with_lines_added_or_removed_differs(spec, name):
+    """Text files are compared line by line; a line appended or dropped at the end (where the
+    pairwise comparison of lines sees nothing) must still be a difference."""
+    committed = b"line one\nline two\n"
+    for ours in (committed + b"line three\n", b"line one\n"):
+        res = verify.compare_file(name, ours, committed, spec)
+        assert res.status == "differs" and res.failed, ours
+        assert any(d.column == "lines" for d in res.differences)
+
+
+def test_compare_text_overrides_ignore(spec):
+    """reports/*.md are ignored but the spec's compare_text files (reports/headline.md) are
+    compared: a changed headline fails verify."""
+    assert spec.is_ignored("reports/other.md")
+    assert not spec.is_ignored("reports/headline.md")
+    trees = {}
+    for side, text in (("ours", "| a | 1 |\n"), ("committed", "| a | 2 |\n")):
+        trees[side] = type("T", (), {"names": lambda self: ["reports/headline.md"],
+                                     "read": lambda self, name, t=text: t.encode()})()
+    (res,) = verify.compare_trees(trees["ours"], trees["committed"], spec)
+    assert res.name == "reports/headline.md" and res.status == "differs"
