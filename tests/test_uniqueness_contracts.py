@@ -81,3 +81,81 @@ def test_a_rest_at_the_higher_minimum_is_at_another_minimum_not_at_the_lowest(re
     at_lowest = uniqueness._releases(robot, LENGTHS, reference, tied, np.random.default_rng(0),
                                      cfg, _FixedSettler(reference.minima[0]))
     assert at_lowest["n_release_at_lowest"] == 3 and at_lowest["n_release_at_other_minimum"] == 0
+
+
+#: The summary's stable ids (reports/uniqueness.csv; the comparison with the paper reads them).
+SUMMARY_IDS = [
+    "length_sets", "sets_solved", "starts_per_set", "sets_one_minimum", "sets_several_minima",
+    "most_minima", "sets_one_minimum_in_workspace", "sets_unique_lowest",
+    "sets_unique_lowest_position", "sets_tied_lowest", "median_gap_mm", "smallest_gap_mm",
+    "smallest_untied_gap_mm", "basin_share_lowest_pct", "shell_lowest_gap_median_mm",
+    "shell_lowest_gap_max_mm", "releases", "releases_settled", "releases_at_lowest",
+    "releases_at_tied_lowest", "releases_near_match_tol", "releases_at_lowest_position",
+    "releases_at_other_minimum", "releases_elsewhere", "largest_rest_distance_mm",
+    "largest_rest_com_distance_mm"]
+
+
+def test_the_summary_counts_each_finding_by_its_definition():
+    """Five hand-made study rows (one unsolved; one, two, two tied and three minima), each
+    summary row checked against its definition, counted by hand."""
+    import pandas as pd
+
+    table = pd.DataFrame({
+        "status": ["optimal", "optimal", "optimal", "optimal", "failed"],
+        "n_local_minima": [1, 2, 2, 3, 0],
+        "n_minima_in_workspace": [1, 1, 2, 1, 0],
+        "unique_lowest": [True, True, False, True, False],
+        "lowest_position_unique": [True, True, False, True, False],
+        "n_tied_lowest": [1, 1, 2, 1, 0],
+        "height_gap_m": [np.nan, 3e-3, 5e-11, 1e-3, np.nan],
+        "basin_share_lowest": [1.0, 0.5, 1.0, 0.25, 0.0],
+        "shell_lowest_gap_m": [1e-3, 2e-3, 4e-3, 6e-3, np.nan],
+        "n_releases": [2, 2, 2, 2, 0], "n_release_converged": [2, 2, 1, 2, 0],
+        "n_release_at_lowest": [2, 1, 1, 0, 0], "n_release_near_match_tol": [0, 1, 0, 0, 0],
+        "n_release_at_lowest_position": [2, 1, 1, 0, 0],
+        "n_release_at_other_minimum": [0, 1, 0, 1, 0],
+        "release_max_distance_m": [1e-6, 2e-2, 1e-6, 3e-2, np.nan],
+        "release_max_com_distance_m": [1e-7, 1e-2, 1e-7, 4e-2, np.nan]})
+    settings = uniqueness.UniquenessSettings(starts=7)
+    summary = uniqueness.summarise_uniqueness(table, settings)
+    assert summary["id"].tolist() == SUMMARY_IDS
+    value, share = summary.set_index("id")["value"], summary.set_index("id")["share_pct"]
+    expected = {  # id: (value, share of what, or None)
+        "length_sets": (5, None), "sets_solved": (4, 5), "starts_per_set": (7, None),
+        "sets_one_minimum": (1, 4), "sets_several_minima": (3, 4), "most_minima": (3, None),
+        "sets_one_minimum_in_workspace": (3, 4), "sets_unique_lowest": (3, 4),
+        "sets_unique_lowest_position": (3, 4), "sets_tied_lowest": (1, 4),
+        "median_gap_mm": (1.0, None),             # gaps 3, 0 (the tie), 1 mm
+        "smallest_gap_mm": (0.0, None), "smallest_untied_gap_mm": (1.0, None),
+        "basin_share_lowest_pct": (100 * (1 + 0.5 + 1 + 0.25) / 4, None),
+        "shell_lowest_gap_median_mm": (3.0, None), "shell_lowest_gap_max_mm": (6.0, None),
+        "releases": (8, None), "releases_settled": (7, 8), "releases_at_lowest": (4, 7),
+        "releases_at_tied_lowest": (1, 7), "releases_near_match_tol": (1, 7),
+        "releases_at_lowest_position": (4, 7), "releases_at_other_minimum": (2, 7),
+        "releases_elsewhere": (1, 7), "largest_rest_distance_mm": (30.0, None),
+        "largest_rest_com_distance_mm": (40.0, None)}
+    for key, (v, of) in expected.items():
+        assert value[key] == pytest.approx(v), key
+        if of is None:
+            assert np.isnan(share[key]), key
+        else:
+            assert share[key] == pytest.approx(100 * v / of), key
+
+
+def test_an_empty_or_unsolved_study_gives_nan_not_an_error():
+    import pandas as pd
+
+    table = pd.DataFrame({
+        "status": ["failed"], "n_local_minima": [0], "n_minima_in_workspace": [0],
+        "unique_lowest": [False], "lowest_position_unique": [False], "n_tied_lowest": [0],
+        "height_gap_m": [np.nan], "basin_share_lowest": [0.0], "shell_lowest_gap_m": [np.nan],
+        "n_releases": [0], "n_release_converged": [0], "n_release_at_lowest": [0],
+        "n_release_near_match_tol": [0], "n_release_at_lowest_position": [0],
+        "n_release_at_other_minimum": [0], "release_max_distance_m": [np.nan],
+        "release_max_com_distance_m": [np.nan]})
+    value = uniqueness.summarise_uniqueness(table, SETTINGS).set_index("id")["value"]
+    assert value["length_sets"] == 1 and value["sets_solved"] == 0 and value["most_minima"] == 0
+    for key in ("median_gap_mm", "smallest_gap_mm", "smallest_untied_gap_mm",
+                "basin_share_lowest_pct", "shell_lowest_gap_median_mm",
+                "largest_rest_distance_mm", "largest_rest_com_distance_mm"):
+        assert np.isnan(value[key]), key
