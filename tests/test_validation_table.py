@@ -1,6 +1,7 @@
 """The SOCP validation's per-sample judgement, summary and notes, on three hand-made samples."""
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from cablefk.report import validation
@@ -99,3 +100,52 @@ def test_summary_statistics_are_the_max_p99_and_median():
     assert row["tension_max_n"] == pytest.approx(ten.max())
     assert row["tension_p99_n"] == pytest.approx(np.percentile(ten, 99))
     assert row["tension_median_n"] == pytest.approx(np.median(ten))
+
+
+def test_sample_error_columns_and_goals_are_inclusive():
+    """The per-sample frame's columns; an error exactly at a goal is within it, a tension
+    exactly at DISPUTE_N does not dispute a cable (more than DISPUTE_N does)."""
+    d = validation.DISPUTE_N
+    res = {"status": np.array(["optimal"] * 3), "position_error_m": np.array([POS_TOL] * 3),
+           "tension_error_n": np.array([FRAC * WEIGHT] * 3), "n_taut_socp": np.array([2, 1, 1]),
+           "taut": np.array([[True, True], [True, False], [True, True]]),
+           "tension": np.array([[1.0, 1.0], [1.0, 0.0], [1.0, d]])}
+    sim = np.array([[1.0, 1.0], [1.0, d], [1.0, 0.0]])
+    e = validation.sample_errors(np.arange(3), res, sim, np.ones(3, bool), WEIGHT, POS_TOL, FRAC)
+    assert list(e.columns) == ["sample_id", "status", "position_error_m", "tension_error_n",
+                               "n_taut_socp", "taut_agrees", "disputed_tension_n", "fails",
+                               "kept"]
+    assert e["n_taut_socp"].tolist() == [2, 1, 1]
+    assert not e["fails"].any()
+    assert e["taut_agrees"].all()
+    table = validation.summary(e, {"all": np.ones(3, bool)}, WEIGHT, POS_TOL, FRAC)
+    assert table["position_within_tol_pct"].item() == 100.0
+    assert table["tension_within_tol_pct"].item() == 100.0
+    res["tension"][2, 1] = sim[1, 1] = np.nextafter(d, 1.0)
+    e = validation.sample_errors(np.arange(3), res, sim, np.ones(3, bool), WEIGHT, POS_TOL, FRAC)
+    assert e["taut_agrees"].tolist() == [True, False, False]
+
+
+def test_subset_names_and_the_share_of_agreeing_taut_sets():
+    e = errors()
+    assert list(validation.subsets(e)) == ["all converged", "kept (angles within limit)"]
+    table = validation.summary(e, {"optimal": np.array([True, True, False])}, WEIGHT, POS_TOL,
+                               FRAC)
+    row = table.iloc[0]
+    assert row["samples"] == "optimal"
+    assert row["taut_set_agrees_pct"] == pytest.approx(50.0)  # one of the two optimal samples
+    assert row["disputed_cable_tension_max_n"] == pytest.approx(0.3)
+
+
+def test_notes_state_the_goals_and_cut_the_list_at_50():
+    e = pd.DataFrame({"sample_id": np.arange(60), "fails": [True] * 51 + [False] * 9})
+    text = validation.notes(e, 60, 60, 60, "cvxpy", WEIGHT, POS_TOL, FRAC)
+    first_50 = ", ".join(str(i) for i in range(50))
+    assert text.endswith(f"Failing samples (51): {first_50} ....")
+    assert "tensions within 1 % of the weight (0.05 N)" in text
+    assert "position within 0.1 mm" in text and "more than 1 mN" in text
+    fifty = validation.notes(e.iloc[:50].assign(fails=True), 50, 50, 50, "cvxpy", WEIGHT,
+                             POS_TOL, FRAC)
+    assert fifty.endswith(f"Failing samples (50): {first_50}.")
+    none = validation.notes(e.assign(fails=False), 60, 60, 60, "cvxpy", WEIGHT, POS_TOL, FRAC)
+    assert none.endswith("Failing samples (0): none.")
