@@ -434,3 +434,53 @@ def test_compare_text_overrides_ignore(spec):
                                      "read": lambda self, name, t=text: t.encode()})()
     (res,) = verify.compare_trees(trees["ours"], trees["committed"], spec)
     assert res.name == "reports/headline.md" and res.status == "differs"
+
+
+def test_text_differences_name_the_line_both_texts_and_the_line_counts(spec):
+    res = verify.compare_file("reports/x.json", b"a\nB\nc\n", b"a\nb\n", spec)
+    assert res.differences == (verify.Difference("line 2", "-", "B", "b", "exact"),
+                               verify.Difference("-", "lines", "3", "2", "exact"))
+    fig = verify.compare_file("figures/f.png", b"one", b"two", spec)
+    (d,) = fig.differences
+    assert (d.ours, d.committed) == (verify._digest(b"one"), verify._digest(b"two"))
+    assert len(d.ours) == 16 and d.ours == __import__("hashlib").sha256(b"one").hexdigest()[:16]
+
+
+def test_git_tree_reads_every_blob_of_the_named_folders_byte_for_byte(tmp_path):
+    repo = tmp_path / "repo"
+    blobs = {"reports/a.csv": b"x,y\n1,2\n", "reports/sub/b.bin": b"\x00\x01\n\n\xff",
+             "figures/c.png": b"no newline at the end", "figures/empty.txt": b"",
+             "other/d.txt": b"outside the folders\n"}
+    write_tree(repo, {}, blobs)
+    git = ["git", "-C", str(repo), "-c", "user.name=t", "-c", "user.email=t@t"]
+    subprocess.run([*git, "init", "-q"], check=True)
+    subprocess.run([*git, "add", "-A"], check=True)
+    subprocess.run([*git, "commit", "-qm", "outputs"], check=True)
+    tree = verify.GitTree(repo, "HEAD", ["reports", "figures"])
+    assert tree.names() == sorted(n for n in blobs if not n.startswith("other/"))
+    for name in tree.names():
+        assert tree.read(name) == blobs[name], name
+    with pytest.raises(ValueError, match=r"^--rev nosuchrev: git ls-tree -r failed: "):
+        verify.GitTree(repo, "nosuchrev", ["reports"]).names()
+
+
+def test_refresh_creates_nested_folders_and_replaces_what_was_there(tmp_path, spec):
+    ours = verify.DirTree(write_tree(tmp_path / "ours", {"reports/deep/t.csv": base()}, {}),
+                          ["reports"])
+    dest = tmp_path / "new" / "refs"
+    assert verify.refresh(ours, dest, spec) == ["reports/deep/t.csv"]
+    assert (dest / "reports/deep/t.csv").is_file()
+    (dest / "reports/stale.csv").write_text("a\n1\n")
+    verify.refresh(ours, dest, spec)
+    assert sorted(p.relative_to(dest).as_posix() for p in dest.rglob("*") if p.is_file()) == \
+        ["reports/deep/t.csv"]
+
+
+def test_cli_defaults_to_the_current_folder_and_needs_a_spec(tmp_path, monkeypatch, capsys):
+    write_tree(tmp_path / "ours", {"reports/t.csv": base()}, {})
+    write_tree(tmp_path / "ref", {"reports/t.csv": base()}, {})
+    monkeypatch.chdir(tmp_path / "ours")
+    assert verify.main(["--spec", str(SPEC_PATH), "--against", str(tmp_path / "ref")]) == 0
+    assert "all 1 compared files reproduced" in capsys.readouterr().out
+    with pytest.raises(SystemExit):
+        verify.main(["--against", str(tmp_path / "ref")])
