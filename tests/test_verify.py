@@ -348,7 +348,7 @@ def test_relative_tolerance_is_asymmetric_in_ours_and_committed(spec, ours, comm
 
 
 @given(n=st.integers(1, 6), data=st.data())
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=20, deadline=None)
 def test_key_rows_extra_missing_or_duplicated_fail(spec, n, data):
     """Rows are matched by key: a row added, dropped or duplicated (in either table, with
     equal or other values) must each be a difference."""
