@@ -41,6 +41,7 @@ def test_json_output_is_si(model_file, capsys):
     path, model, lengths = model_file
     assert main(["fk", str(path), *map(str, lengths), "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
+    assert out.pop("domain")["extrapolated"] is False
     np.testing.assert_allclose(list(out.values()), model.predict(lengths), rtol=1e-15)
 
 

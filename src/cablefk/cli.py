@@ -42,23 +42,51 @@ def format_pose(pose: Sequence[float], si: bool = False) -> str:
     return "\n".join(lines)
 
 
-def pose_for(model_path: str, lengths: Sequence[float]) -> np.ndarray:
-    """The pose ``(6,)`` (m, rad) the model file gives for ``lengths`` (m), every input checked.
+#: Exit status of an answer the model cannot vouch for (:class:`cablefk.learn.fk.Domain`):
+#: outside the training box or far from the training set, and no pose at all exists.
+EXIT_EXTRAPOLATED = 3
+EXIT_INFEASIBLE = 4
+
+
+def checked_pose_for(model_path: str, lengths: Sequence[float]):
+    """``(pose, domain)``: the pose ``(6,)`` (m, rad) the model file gives for ``lengths``
+    (m), every input checked, and its :class:`cablefk.learn.fk.Domain`.
 
     Raises:
         ValueError: the model file is missing or damaged, or the lengths are the wrong count,
             not positive or not finite; the message names the file or the argument.
     """
     model = FKModel.load(model_path)
-    # Checked here, not left to predict(): its one-sample fast path (the control loop's)
-    # leaves the sign of the lengths to the caller.
     checked = check_lengths(np.array(lengths, dtype=float), model.n_cables, "lengths",
                             max_ndim=1)
-    pose = model.predict(checked)
-    if not np.all(np.isfinite(pose)):
+    pose, domain = model.predict_checked(checked)
+    if not np.all(np.isfinite(pose)) and not domain.extrapolated:
         raise ValueError(f"{model_path}: the model gives a non-finite pose {pose.tolist()}; "
                          "the file is damaged: write the model again")
-    return pose
+    return pose, domain
+
+
+def pose_for(model_path: str, lengths: Sequence[float]) -> np.ndarray:
+    """The pose ``(6,)`` (m, rad) of :func:`checked_pose_for`, without its domain."""
+    return checked_pose_for(model_path, lengths)[0]
+
+
+def exit_status(domain) -> int:
+    """0 for an answer inside the model's domain, else :data:`EXIT_INFEASIBLE` or
+    :data:`EXIT_EXTRAPOLATED`."""
+    if domain.infeasible:
+        return EXIT_INFEASIBLE
+    return EXIT_EXTRAPOLATED if domain.extrapolated else 0
+
+
+def format_domain(domain) -> list[str]:
+    """The flag lines of an answer (empty inside the domain)."""
+    if not domain.extrapolated:
+        return []
+    head = ("no pose has these lengths; the numbers above are not an answer"
+            if domain.infeasible else "the model extrapolates; the numbers above may be far "
+            "off")
+    return [f"domain = extrapolated: {head}"] + [f"  - {r}" for r in domain.reasons()]
 
 
 def format_solution(sol, si: bool = False, as_json: bool = False) -> str:
@@ -71,7 +99,7 @@ def format_solution(sol, si: bool = False, as_json: bool = False) -> str:
                            "status": sol.status, "tension_n": [num(t) for t in sol.tension],
                            "taut": [bool(t) for t in sol.taut], "residual": num(sol.residual),
                            "extrapolated": sol.extrapolated})
-    tensions = ", ".join(f"{t:.4f}" for t in sol.tension)
+    tensions = ", ".join(f"{t:.4f}" for t in np.atleast_1d(sol.tension))
     lines = [format_pose(sol.pose, si=si), f"status = {sol.status}",
              f"tension = [{tensions}] N"]
     if sol.extrapolated:
@@ -84,28 +112,42 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``cablefk`` console script; returns the exit status.
 
     A user error (bad file, bad lengths) prints one line to stderr and returns 2, as argparse
-    does for a bad command line; no traceback.
+    does for a bad command line; no traceback. An answer outside the model's domain is printed
+    with its flags and returns :data:`EXIT_EXTRAPOLATED` (3), or :data:`EXIT_INFEASIBLE` (4)
+    where no pose has the lengths (e.g. lengths in mm instead of m are outside the box).
+    ``--exact`` prints the solver's status (``infeasible`` is proved there) and returns 0.
     """
     args = _parser().parse_args(argv)
     try:
+        model = FKModel.load(args.model)
+        lengths = check_lengths(np.array(args.lengths, dtype=float), model.n_cables,
+                                "lengths", max_ndim=1)
         if args.exact:
-            model = FKModel.load(args.model)
-            sol = model.solve(check_lengths(np.array(args.lengths, dtype=float),
-                                            model.n_cables, "lengths", max_ndim=1))
-            pose = sol.pose
+            sol = model.solve(lengths)
+            pose, domain = sol.pose, model.domain(lengths, sol.estimate)
         else:
-            sol, pose = None, pose_for(args.model, args.lengths)
-    except (ValueError, OSError) as exc:
-        message = " ".join(str(exc).split())  # one line, whatever the message holds
+            sol, (pose, domain) = None, model.predict_checked(lengths)
+            if not np.all(np.isfinite(pose)) and not domain.extrapolated:
+                raise ValueError(f"{args.model}: the model gives a non-finite pose "
+                                 f"{pose.tolist()}; the file is damaged: write the model again")
+    except (ValueError, OSError, RecursionError) as exc:
+        message = (f"{args.model}: nested too deeply to be an FK model file"
+                   if isinstance(exc, RecursionError) else " ".join(str(exc).split()))
         print(f"cablefk fk: error: {message}", file=sys.stderr)
         return 2
-    if sol is not None:
-        print(format_solution(sol, si=args.si, as_json=args.json))
-    elif args.json:
-        print(json.dumps(dict(zip(OUTPUTS, map(float, pose), strict=True))))
+    if args.json:
+        body = (json.loads(format_solution(sol, as_json=True)) if sol is not None
+                else {o: (float(v) if np.isfinite(v) else None)
+                      for o, v in zip(OUTPUTS, pose, strict=True)})
+        body["domain"] = domain.to_dict()
+        print(json.dumps(body))
     else:
-        print(format_pose(pose, si=args.si))
-    return 0
+        print(format_solution(sol, si=args.si) if sol is not None
+              else format_pose(pose, si=args.si))
+        for line in format_domain(domain):
+            print(line)
+    # --exact answers with its own status ("infeasible" is a proof, not a guess): exit 0.
+    return 0 if sol is not None else exit_status(domain)
 
 
 if __name__ == "__main__":  # pragma: no cover

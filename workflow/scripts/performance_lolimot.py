@@ -8,8 +8,8 @@ import pandas as pd
 from cablefk.data.dataset import dataset_arrays
 from cablefk.files import rule_log, write_table
 from cablefk.learn import kernel
-from cablefk.learn.baselines import time_batch, time_single_queries
-from cablefk.learn.fk import FKModel
+from cablefk.learn.baselines import time_batch
+from cablefk.learn.fk import FKModel, fast_path_costs
 from cablefk.model.robot import Robot
 from cablefk.physics.statics import StaticsParams, lowest_equilibrium
 
@@ -36,7 +36,8 @@ def main(sm) -> None:
     rows = []
     for name in ("paper", "validation", "improved", "controller"):
         model = FKModel.load(getattr(sm.input, name))
-        single = time_single_queries(model.predict, samples, sm.params.timing_repeats)
+        costs = fast_path_costs(model, samples, sm.params.timing_repeats)
+        single = costs["predict_us"]
         fit_s = fit_seconds(timing["fit_seconds"], name)
         batch = {t: time_batch(lambda X, t=t, m=model: m.predict(X, threads=t), samples)
                  for t in sorted({1, threads})}
@@ -45,7 +46,8 @@ def main(sm) -> None:
                      "backend": kernel.BACKEND, "single_query_us": single,
                      "batch_1_thread_per_s": batch[1], "batch_threads": threads,
                      "batch_per_s": batch[threads], "train_s": fit_s, "eq5_query_us": eq5_us,
-                     "speedup_ratio": eq5_us / single})
+                     "speedup_ratio": eq5_us / single,
+                     **{k: v for k, v in costs.items() if k != "predict_us"}})
     rows.append({"model": "all models (paper + validation + improved)",
                  "train_s": sum(r["train_s"] for r in rows[:3])})
     table = pd.DataFrame(rows)
@@ -65,7 +67,10 @@ def main(sm) -> None:
     the whole split), one thread; `all models` sums the three. Per grid point of the improved model:
     {grid_times}. `eq5_query_us`:
     median of {EQ5_QUERIES} eq. 5 multi-start SLSQP solves ({params.starts} starts) in the same run;
-    `speedup_ratio` = eq5_query_us / single_query_us.
+    `speedup_ratio` = eq5_query_us / single_query_us. `kernel_only_us`: the compiled query
+    without predict's checks; `length_check_us`: the fast path's test for non-positive lengths
+    alone, `length_check_pct` its share of `single_query_us` (goal <= 10 %);
+    `predict_checked_us`: `FKModel.predict_checked` (answer and domain flags, the CLI's call).
     """
     write_table(table, sm.output[0], title="LoLiMoT timing", notes=notes, md_path=sm.output[1])
 

@@ -320,7 +320,8 @@ class TrackingResult:
             ``x_hat .. gamma_hat`` (m, rad; NaN without an estimator); true pose
             ``x .. gamma``; commanded lengths ``l1..ln`` (m) the plant holds at this tick
             (the next command is computed from this row); measured lengths ``lm1..lmn``;
-            tensions ``tension1..n`` (N).
+            tensions ``tension1..n`` (N); ``extrapolated`` (nullable bool): the
+            feedback's estimate was outside the estimator's domain (see :func:`track`).
         completed: the run reached its end.
         reason: why it stopped early ("" when completed).
         stop_time: time of the stop, s (NaN when completed).
@@ -487,7 +488,8 @@ def track(robot: Robot, plant: Plant, path: Any, params: ControlParams,
           feedback: str = "estimate",
           estimator: Callable[[FloatArray], FloatArray] | None = None,
           length_box: ArrayLike | None = None, position_box: ArrayLike | None = None,
-          strict: bool = False) -> TrackingResult:
+          strict: bool = False, domain: Callable[[FloatArray], Any] | None = None
+          ) -> TrackingResult:
     """Run the loop of Fig. 12 along ``path`` on ``plant``; log every tick.
 
     Args:
@@ -505,6 +507,12 @@ def track(robot: Robot, plant: Plant, path: Any, params: ControlParams,
             command outside stops the run.
         position_box: optional ``(2, 3)`` box (m) every desired point must lie in.
         strict: raise :class:`TrackingStopped` instead of returning a flagged, truncated log.
+        domain: measured lengths ``(k, n)`` -> ``(k,)`` bool, True where the estimator
+            extrapolates (e.g. :meth:`cablefk.learn.fk.FKModel.extrapolated`); default: the
+            ``extrapolated`` method of the object whose bound method ``estimator`` is (an
+            ``FKModel.predict``). Evaluated on the logged ticks after the loop (no cost per
+            tick) into the column ``extrapolated``; NA where nothing judged the feedback
+            (no domain, or feedback other than ``"estimate"``).
 
     Raises:
         PathOutsideWorkspace: before the run, if a desired point cannot be held by the cables
@@ -534,7 +542,13 @@ def track(robot: Robot, plant: Plant, path: Any, params: ControlParams,
         seconds = _time.perf_counter() - t0
     else:
         k, seconds = 0, 0.0
-    result = TrackingResult(frame=log.frame(), seconds=seconds)
+    frame = log.frame()
+    if domain is None:
+        domain = getattr(getattr(estimator, "__self__", None), "extrapolated", None)
+    frame["extrapolated"] = _extrapolated_ticks(
+        domain if feedback == "estimate" else None,
+        frame[[f"lm{i + 1}" for i in range(robot.n_cables)]].to_numpy())
+    result = TrackingResult(frame=frame, seconds=seconds)
     if stop is not None:
         result.completed, result.reason = False, stop
         result.stop_time, result.stop_point = float(times[k]), desired[k].copy()
@@ -542,6 +556,19 @@ def track(robot: Robot, plant: Plant, path: Any, params: ControlParams,
             raise TrackingStopped(times[k], desired[k], stop)
     result.frame.attrs = {"tracking": result.status()}
     return result
+
+
+def _extrapolated_ticks(domain: Callable[[FloatArray], Any] | None,
+                        measured: FloatArray) -> pd.Series:
+    """Nullable bools ``(k,)``: the domain's verdict on each tick's measured lengths; NA
+    without a domain and where the lengths are not finite and positive (nothing to judge)."""
+    out = pd.array([pd.NA] * len(measured), dtype="boolean")
+    if domain is None or len(measured) == 0:
+        return pd.Series(out)
+    ok = np.all(np.isfinite(measured), axis=1) & np.all(measured > 0, axis=1)
+    if ok.any():
+        out[ok] = np.asarray(domain(measured[ok]), dtype=bool)
+    return pd.Series(out)
 
 
 def _loop(robot: Robot, plant: Plant, controller: PDController, check: LengthCheck,

@@ -7,48 +7,15 @@ Units SI: lengths m, poses m and rad.
 
 from __future__ import annotations
 
-import weakref
-
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from cablefk.learn.domain import _extrapolated, _training_box
 from cablefk.model.robot import check_lengths
 from cablefk.physics import exact as _phys
 from cablefk.physics.exact import FKSolution, solve_exact
 
 FloatArray = NDArray[np.float64]
-
-_BOXES: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
-
-
-def _training_box(model) -> tuple[FloatArray, FloatArray]:
-    """``(lo, hi)`` of the model's inputs over its training data (cached per model)."""
-    hit = _BOXES.get(model)
-    if hit is not None and hit[0] is model.models[0]:
-        return hit[1]
-    reg = model.models[0]  # the six regressors share their inputs
-    lo, scale = reg.input_offset_, reg.input_scale_
-    hi = lo + np.where(scale == 1.0, 0.0, scale)  # a constant input has scale 1 (lolimot)
-    tol = 1e-12 * np.maximum(np.abs(lo), 1.0)
-    box = (lo - tol, hi + tol)
-    _BOXES[model] = (reg, box)
-    return box
-
-
-def _extrapolated(model, L: FloatArray) -> NDArray:
-    """``(m,)`` bool: some model input lies outside the range it was fitted on.
-
-    Feature sets that hold the lengths are checked on them (cheap, and what a user can read
-    off a command); the ``trilateration`` set on its features.
-    """
-    lo, hi = _training_box(model)
-    n = L.shape[1]
-    if model.features in ("lengths", "trilateration+lengths"):
-        feats, lo, hi = L, lo[-n:], hi[-n:]
-    else:
-        feats = model._transform(L)
-    return np.any((feats < lo) | (feats > hi), axis=1)
-
 
 def _model_setup(model) -> tuple:
     """``(setup, lo, hi)`` of one query on the compiled path, cached on the model (one

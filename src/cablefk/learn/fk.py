@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import functools
 import json
+import timeit
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -24,6 +25,14 @@ from cablefk.data.dataset import POSE_COLUMNS
 from cablefk.files import write_json
 from cablefk.learn import features as _features
 from cablefk.learn import kernel as _kernel
+from cablefk.learn.domain import (
+    RESIDUAL_FLOOR,
+    RESIDUAL_MARGIN,
+    Domain,
+    _extrapolated,
+    _infeasible,
+    ik_residual,
+)
 from cablefk.learn.lolimot import FusedLoLiMoT, LoLiMoTRegressor
 from cablefk.learn.selection import StoppingRule, paper_rule_count, trim_to_budget
 from cablefk.model.robot import Robot, check_lengths
@@ -96,6 +105,8 @@ class FKModel:
         self._fused: FusedLoLiMoT | None = None
         self._query = None  # the compiled query (cablefk.learn.kernel), None on the numpy path
         self._n_lengths = None if robot is None else robot.n_cables
+        self.domain_threshold_: float | None = None  # m; set by calibrate_domain (fit does)
+        self.domain_calibration_: dict[str, Any] = {}
 
     def _set_models(self, models: list[LoLiMoTRegressor]) -> None:
         """Install the six fitted regressors and build their fused and compiled queries."""
@@ -172,7 +183,7 @@ class FKModel:
                     stop=None if rule is None else rule.done)
             models.append(reg)
         self._set_models(models)
-        return self
+        return self.calibrate_domain(L)
 
     def _check_fitted(self) -> None:
         if not self.models:
@@ -247,9 +258,12 @@ class FKModel:
         fused = self._fused
         if fused is None:
             self._check_fitted()
-        # Fast path (control loop): one float64 sample of the right length, few checks
-        # (the kernel itself rejects NaN and infinite lengths).
-        if type(L) is np.ndarray and L.shape == (self._n_lengths,) and L.dtype == np.float64:
+        # Fast path (control loop): one float64 sample of the right length, few checks: the
+        # kernel itself rejects NaN and infinite lengths, the min() non-positive ones (a NaN
+        # min fails it too; either goes on to check_lengths, which names the fault). The
+        # check costs a tolist and a min (~0.1 us; reports/performance_lolimot.csv).
+        if (type(L) is np.ndarray and L.shape == (self._n_lengths,) and L.dtype == np.float64
+                and min(L.tolist()) > 0.0):
             if self._query is not None:
                 return self._query.one(L)
             return fused.predict_values(self._transform.one(L))
@@ -259,6 +273,66 @@ class FKModel:
         else:
             out = fused.predict(self._transform(np.atleast_2d(arr)))
         return out[0] if arr.ndim == 1 else out
+
+    def domain(self, L: ArrayLike, poses: ArrayLike | None = None) -> Domain:
+        """The :class:`Domain` flags of lengths ``(n,)`` or ``(m, n)`` (m).
+
+        ``poses``: the model's answers for ``L`` if already computed (else predicted here).
+        Costs a prediction, an IK and the ball test: ~0.1 ms for one query, use it per answer
+        shown to a person or logged, not inside a tight loop (batch it afterwards).
+        """
+        self._check_fitted()
+        arr = self._lengths(L, "L")
+        L2 = np.atleast_2d(arr)
+        P = self.predict(L2) if poses is None else np.atleast_2d(np.asarray(poses, float))
+        outside = _extrapolated(self, L2)
+        threshold = self.domain_threshold_
+        if self.robot is None:
+            infeasible = np.zeros(len(L2), dtype=bool)
+            resid = np.full(len(L2), np.nan)
+        else:
+            infeasible = _infeasible(self.robot, L2)
+            resid = ik_residual(self.robot, L2, P)
+        with np.errstate(invalid="ignore"):
+            far = (np.zeros(len(L2), dtype=bool) if threshold is None
+                   else ~(resid <= threshold))  # a NaN residual (non-finite pose) is far
+        if self.robot is None:
+            far = np.zeros(len(L2), dtype=bool)
+        if arr.ndim == 1:
+            return Domain(bool(outside[0]), bool(infeasible[0]), float(resid[0]),
+                          bool(far[0]), threshold, self.robot is not None)
+        return Domain(outside, infeasible, resid, far, threshold, self.robot is not None)
+
+    def predict_checked(self, L: ArrayLike) -> tuple[FloatArray, Domain]:
+        """:meth:`predict` with its :class:`Domain`: ``(pose(s), domain)``.
+
+        The pose is the raw learned answer whatever the flags say; read
+        ``domain.extrapolated`` (and ``domain.reasons()``) before trusting it.
+        """
+        arr = self._lengths(L, "L")
+        pose = self.predict(arr)
+        return pose, self.domain(arr, pose)
+
+    def extrapolated(self, L: ArrayLike) -> Any:
+        """``domain(L).extrapolated``: bool, or ``(m,)`` bools for ``(m, n)`` lengths."""
+        return self.domain(L).extrapolated
+
+    def calibrate_domain(self, L: ArrayLike) -> FKModel:
+        """Set the ``far`` threshold from training lengths ``(m, n)``: :data:`RESIDUAL_MARGIN`
+        times the largest :func:`ik_residual` of the model's own answers on them (at least
+        :data:`RESIDUAL_FLOOR`). Needs the
+        robot (without one the model has no threshold). Returns self."""
+        self._check_fitted()
+        if self.robot is None:
+            self.domain_threshold_ = None
+            return self
+        L2 = np.atleast_2d(self._lengths(L, "L"))
+        resid = ik_residual(self.robot, L2, self.predict(L2))
+        worst = float(np.nanmax(resid)) if np.any(np.isfinite(resid)) else float("nan")
+        self.domain_threshold_ = (None if not np.isfinite(worst)
+                                  else max(RESIDUAL_MARGIN * worst, RESIDUAL_FLOOR))
+        self.domain_calibration_ = {"n_samples": int(len(L2)), "ik_residual_max_m": worst}
+        return self
 
     def solve(self, L: ArrayLike, threads: int | None = None) -> Any:
         """Exact FK: :meth:`predict` refined to the lowest equilibrium of eq. 5.
@@ -278,7 +352,9 @@ class FKModel:
                 "n_lengths": int(self._n_lengths),
                 "robot": None if self.robot is None else self.robot.to_config(),
                 "regressor_params": self.regressor_params,
-                "models": [m.to_dict() for m in self.models]}
+                "models": [m.to_dict() for m in self.models],
+                "domain": {"ik_residual_threshold_m": self.domain_threshold_,
+                           **self.domain_calibration_}}
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any], source: str = "data") -> FKModel:
@@ -304,6 +380,16 @@ class FKModel:
             raise ValueError(f"{source}: malformed model parts 'features', 'n_lengths' or "
                              f"'regressor_params' ({exc}); write the model again with "
                              "FKModel.save") from None
+        dom = data.get("domain") or {}
+        thr = dom.get("ik_residual_threshold_m") if isinstance(dom, Mapping) else "?"
+        if thr is not None and not (isinstance(thr, int | float) and not isinstance(thr, bool)
+                                    and np.isfinite(thr) and thr >= 0):
+            raise ValueError(f"{source}: malformed part 'domain': ik_residual_threshold_m "
+                             f"{thr!r} is not a non-negative number (m); write the model again "
+                             "with FKModel.save")
+        model.domain_threshold_ = None if thr is None else float(thr)
+        model.domain_calibration_ = {k: v for k, v in dom.items()
+                                     if k != "ik_residual_threshold_m"}
         return model
 
     def save(self, path: str | Path) -> None:
@@ -320,6 +406,9 @@ class FKModel:
             data = json.loads(path.read_text())
         except UnicodeDecodeError:
             raise ValueError(f"{path}: not an FK model file (not a text file)") from None
+        except RecursionError:
+            raise ValueError(f"{path}: not an FK model file (JSON nested too deeply to read; "
+                             "a model file is a few levels deep)") from None
         except json.JSONDecodeError as exc:
             raise ValueError(f"{path}: not valid JSON ({exc.msg} at line {exc.lineno} column "
                              f"{exc.colno}): the file is truncated or not an FK model; write it "
@@ -395,6 +484,35 @@ def error_stats(pred: ArrayLike, true: ArrayLike) -> list[dict[str, Any]]:
         rows.append({"output": name, "mae": float(e.mean()), "rmse": float(np.sqrt(np.mean(e**2))),
                      "max": float(e.max()), "p99": float(np.percentile(e, 99)), "unit": unit})
     return rows
+
+
+def fast_path_costs(model: FKModel, samples: ArrayLike, repeats: int) -> dict[str, Any]:
+    """What the checks cost a one-sample :meth:`FKModel.predict` (the control loop's call),
+    median us over ``repeats`` calls on ``(k, n)`` ``samples``
+    (:func:`cablefk.learn.baselines.time_single_queries`):
+
+    - ``kernel_only_us``: the compiled query alone (NaN on the numpy path), no checks;
+    - ``length_check_us``: the fast path's positivity test alone (``min(L.tolist()) > 0``
+      timed inline with :mod:`timeit`, median of 5 runs of ``repeats``);
+    - ``length_check_pct``: that test as a share of a whole ``predict`` (``predict_us``);
+    - ``predict_checked_us``: :meth:`FKModel.predict_checked` (prediction and
+      :class:`Domain`), the CLI's call.
+    """
+    from cablefk.learn.baselines import time_single_queries
+
+    predict_us = time_single_queries(model.predict, samples, repeats)
+    # The test as the fast path runs it, inline (timeit: no call around it), per sample.
+    S = np.asarray(samples, dtype=float)
+    x = S[0].copy()
+    timer = timeit.Timer("min(x.tolist()) > 0.0", globals={"x": x})
+    number = max(1, int(repeats))
+    check_us = float(np.median([timer.timeit(number) / number * 1e6 for _ in range(5)]))
+    kernel_us = (float("nan") if model._query is None
+                 else time_single_queries(model._query.one, samples, repeats))
+    checked_us = time_single_queries(model.predict_checked, samples, max(1, repeats // 100))
+    return {"predict_us": predict_us, "kernel_only_us": kernel_us,
+            "length_check_us": check_us, "length_check_pct": 100.0 * check_us / predict_us,
+            "predict_checked_us": checked_us}
 
 
 # ------------------------------------------------------------------------- training
@@ -535,4 +653,11 @@ def train_models(L: ArrayLike, poses: ArrayLike, robot: Robot, settings: Mapping
         for name in ("validation", "improved")}
     out["controller"] = min(pos_rmse, key=lambda k: (pos_rmse[k], k))
     out["position_val_rmse"] = pos_rmse
+    # The ``far`` threshold of every returned model from the lengths it was trained on (the
+    # whole split; with the off-manifold samples for the augmented ones): select() and
+    # combine() copies start uncalibrated.
+    L_aug = None if extra is None else np.vstack([L, np.asarray(extra[0], dtype=float)])
+    for name, value in out.items():
+        if isinstance(value, FKModel):
+            value.calibrate_domain(L_aug if name.startswith("augmented") else L)
     return out
