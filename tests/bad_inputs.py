@@ -13,6 +13,7 @@ import copy
 import dataclasses
 import io
 import json
+import re
 import sys
 from collections.abc import Callable
 from pathlib import Path
@@ -23,7 +24,7 @@ import pandas as pd
 import yaml
 
 from cablefk import files
-from cablefk.checks import check_config
+from cablefk.checks import check_config, check_config_files
 from cablefk.cli import main as cli_main
 from cablefk.data import shards, sweeps
 from cablefk.learn.fk import FKModel
@@ -152,6 +153,12 @@ TABLE1_ANCHORS = [[-0.13, 0.24, 0.26], [0.13, -0.24, 0.26], [-0.13, -0.24, 0.26]
 NAN = float("nan")
 
 
+def _masked(message: str) -> str:
+    """``message`` with its digests (12 hex digits) shown as ``<digest>``: they follow the
+    fitted numbers' last bits, which differ between CPUs."""
+    return re.sub(r"\b[0-9a-f]{12}\b", "<digest>", message)
+
+
 def cli_cases() -> list[Case]:
     """``cablefk fk`` with bad lengths and bad model files."""
     def on(edit: Callable[[dict], Any] | None, *lengths: str) -> Callable[[Path], str]:
@@ -184,6 +191,15 @@ def cli_cases() -> list[Case]:
         Case(g, "an unknown feature set", "'features'", on(_set(["features"], "magic"))),
         Case(g, "n_lengths that does not match the robot", "'n_lengths'",
              on(_set(["n_lengths"], 3))),
+        Case(g, "garbage appended to a model file", "appended",
+             lambda d: cli(_raw_file(d, "appended.json", Path(model_file(d)).read_bytes()
+                                     + b"garbage\n"), *LENGTHS)),
+        Case(g, "one number of a local model edited (still a valid model)", "content digest",
+             lambda d: _masked(on(_set(["models", 1, "node_coef", 0, 0], 0.125))(d))),
+        Case(g, "a model file without its digest", "no content digest", on(_drop(["sha256"]))),
+        Case(g, "JSON nested 100,000 deep", "nested too deeply",
+             lambda d: cli(_raw_file(d, "deep.json", b"[" * 100_000 + b"]" * 100_000),
+                           *LENGTHS)),
     ]
 
 
@@ -219,6 +235,7 @@ def shard_files(folder: Path, count: int = 3, digest: str = SHARD_DIGEST) -> lis
     for k in range(count):
         ids = shards.shard_sweeps(params.n_sweeps, count, k)
         df = pd.DataFrame({"sweep": np.repeat(ids, per)})
+        df["z"] = np.linspace(0.0, 0.05, len(df))
         path = folder / f"shard_{k:03d}.parquet"
         shards.write_shard(df, path, shards.ShardRecord(k, count, tuple(ids.tolist()), digest))
         paths.append(str(path))
@@ -260,6 +277,22 @@ def _short(folder: Path) -> str:
     return merge(paths)
 
 
+def _flipped(folder: Path) -> str:
+    paths = shard_files(folder)
+    df, record = shards.read_shard(paths[1])
+    z = df["z"].to_numpy().copy()
+    z.view(np.int64)[1] ^= 1 << 40  # z moves by ~0.1 mm; the file stays valid Parquet
+    files.write_parquet(df.assign(z=z), paths[1], metadata=record.to_metadata())
+    return merge(paths)
+
+
+def _one_sweep_of_two(folder: Path) -> str:
+    paths = shard_files(folder)
+    df, record = shards.read_shard(paths[0])
+    shards.write_shard(df[df["sweep"] == df["sweep"].min()], paths[0], record)
+    return merge(paths)
+
+
 def _stale_count(folder: Path) -> str:
     paths = shard_files(folder, count=3)
     fresh = shard_files(folder / "four", count=4)
@@ -276,12 +309,37 @@ def shard_cases() -> list[Case]:
         Case(g, "a shard missing a row", "shard_001.parquet", _short),
         Case(g, "shards of a 3-shard run beside one of a 4-shard run", "shard_000.parquet",
              _stale_count),
+        Case(g, "one flipped bit in a shard's data (still valid Parquet)",
+             "shard_001.parquet", lambda d: _masked(_flipped(d))),
+        Case(g, "a shard whose record names sweeps [0, 1] holding only sweep 0's rows",
+             "shard_000.parquet", _one_sweep_of_two),
+    ]
+
+
+def _config_file(folder: Path, name: str, text: str) -> str:
+    path = folder / name
+    path.write_text(text)
+    return refusal(lambda: check_config_files([path]))
+
+
+def config_file_cases() -> list[Case]:
+    """Config files Snakemake itself would read leniently."""
+    g = "Config files (refused at DAG parse time, before the schema)"
+    return [
+        Case(g, "a duplicate key (YAML keeps the last)", "duplicate key 'mass'",
+             lambda d: _config_file(d, "dup.yaml", "robot:\n  mass: 0.6\n  mass: 5.0\n")),
+        Case(g, "an empty config file", "empty.yaml",
+             lambda d: _config_file(d, "empty.yaml", "")),
+        Case(g, "a config file of comments only", "comments.yaml",
+             lambda d: _config_file(d, "comments.yaml", "# robot: {mass: 0.6}\n")),
+        Case(g, "a config file that is a list", "list.yaml",
+             lambda d: _config_file(d, "list.yaml", "- robot\n")),
     ]
 
 
 def other_cases() -> list[Case]:
     """Every case outside the config."""
-    return cli_cases() + library_cases() + shard_cases()
+    return cli_cases() + library_cases() + shard_cases() + config_file_cases()
 
 
 # ------------------------------------------------------------------------- the doc

@@ -74,7 +74,8 @@ def test_the_record_round_trips_through_the_file(tmp_path):
     df = pd.DataFrame({"sweep": [7, 8]})
     shards.write_shard(df, tmp_path / "s.parquet", rec)
     back, rec2 = shards.read_shard(tmp_path / "s.parquet")
-    assert rec2 == rec
+    assert rec2.data_sha256 == shards.data_digest(df) == shards.data_digest(back)
+    assert rec2 == shards.ShardRecord(3, 1001, (7, 8), DIGEST, rec2.data_sha256)
     pd.testing.assert_frame_equal(back, df)
 
 

@@ -65,6 +65,14 @@ def check_config(cfg: Config) -> None:
     _config.raise_problems(list(dict.fromkeys(lines)))  # a constructor may repeat another's
 
 
+def check_config_files(paths: Iterable[Any]) -> None:
+    """Refuse a config file that Snakemake read leniently: duplicate keys (PyYAML keeps the
+    last value), empty or comments only; :class:`~cablefk.model.config.ConfigError` names the
+    file, and for a duplicate the key and the line. Run before :func:`check_config`."""
+    for path in paths:
+        _config.read_config_file(path)
+
+
 def _refused(build: Callable[[], Any]) -> Iterator[str]:
     """The library's own message if ``build()`` refuses its arguments (a ValueError)."""
     try:

@@ -12,9 +12,17 @@ min_version("9.0")
 # cluster job's own snakemake parses this file again with the config already checked, and
 # the checks' imports cost a second or two per job.
 if workflow.is_main_process:
-    from cablefk.checks import check_config
+    import sys
 
-    check_config(config)
+    from cablefk.checks import check_config, check_config_files
+    from cablefk.model.config import ConfigError
+
+    try:
+        check_config_files(workflow.configfiles)  # duplicate keys, empty files: name the file
+        check_config(config)
+    except ConfigError as _exc:  # the message is the whole story: no traceback
+        print(f"ConfigError: {_exc}", file=sys.stderr)
+        sys.exit(1)
 
 # The same floating-point kernels on every x86-64 CPU (cablefk.determinism): NumPy's and
 # OpenBLAS's run-time dispatch capped at AVX2, set here so that every job, local or on a

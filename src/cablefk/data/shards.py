@@ -48,7 +48,8 @@ class DatasetParams:
     def __post_init__(self) -> None:
         for name in ("shards", "n_train", "n_test", "max_samples"):
             value = getattr(self, name)
-            if not isinstance(value, int | np.integer) or value < 1:
+            if (not isinstance(value, int | np.integer) or isinstance(value, bool | np.bool_)
+                    or value < 1):
                 raise ValueError(f"dataset.{name}: must be a positive integer, got {value!r}")
 
     @classmethod
@@ -146,14 +147,37 @@ def config_digest(robot: Mapping[str, Any], sweeps: Mapping[str, Any],
     return hashlib.sha256(text.encode()).hexdigest()
 
 
+def data_digest(df: pd.DataFrame) -> str:
+    """SHA-256 (hex) of a table's content: column names in order, then each column's values
+    (numbers and booleans as their bytes, little-endian; anything else as UTF-8 text).
+
+    The same table read back from Parquet gives the same digest; one changed bit of any value
+    gives another.
+    """
+    h = hashlib.sha256()
+    h.update(json.dumps([str(c) for c in df.columns]).encode())
+    h.update(str(len(df)).encode())
+    for name in df.columns:
+        values = df[name].to_numpy()
+        if values.dtype.kind in "biuf":
+            h.update(values.dtype.kind.encode())
+            h.update(np.ascontiguousarray(values, dtype=values.dtype.newbyteorder("<")).tobytes())
+        else:
+            h.update(b"s")
+            h.update("\0".join(map(str, values.tolist())).encode())
+    return h.hexdigest()
+
+
 @dataclasses.dataclass(frozen=True)
 class ShardRecord:
-    """What a shard file holds: shard ``shard`` of ``shards``, its sweep ids, its config."""
+    """What a shard file holds: shard ``shard`` of ``shards``, its sweep ids, its config and
+    (``data_sha256``, :func:`data_digest`) its rows; :func:`write_shard` sets the latter."""
 
     shard: int
     shards: int
     sweeps: tuple[int, ...]
     config_sha256: str
+    data_sha256: str = ""
 
     def to_metadata(self) -> dict[str, str]:
         """The Parquet metadata entry of this record."""
@@ -167,16 +191,23 @@ class ShardRecord:
                              "version or another program); delete it and rerun")
         try:
             raw = json.loads(meta[SHARD_KEY])
-            return cls(shard=int(raw["shard"]), shards=int(raw["shards"]),
-                       sweeps=tuple(int(k) for k in raw["sweeps"]),
-                       config_sha256=str(raw["config_sha256"]))
+            rec = cls(shard=int(raw["shard"]), shards=int(raw["shards"]),
+                      sweeps=tuple(int(k) for k in raw["sweeps"]),
+                      config_sha256=str(raw["config_sha256"]),
+                      data_sha256=str(raw["data_sha256"]))
         except (ValueError, KeyError, TypeError) as exc:
-            raise ValueError(f"shard {name}: malformed {SHARD_KEY!r} record ({exc!r}); "
-                             "delete it and rerun") from None
+            raise ValueError(f"shard {name}: malformed {SHARD_KEY!r} record ({exc!r}; "
+                             "written by an older version or damaged); delete it and rerun"
+                             ) from None
+        if len(rec.data_sha256) != 64:
+            raise ValueError(f"shard {name}: its {SHARD_KEY!r} record has no data digest; "
+                             "delete it and rerun")
+        return rec
 
 
 def write_shard(df: pd.DataFrame, path: str | Path, record: ShardRecord) -> None:
-    """Write a shard table with its record, atomically."""
+    """Write a shard table with its record (its data digest set here), atomically."""
+    record = dataclasses.replace(record, data_sha256=data_digest(df))
     files.write_parquet(df, path, metadata=record.to_metadata())
 
 
@@ -198,10 +229,15 @@ def check_shards(shards: Sequence[tuple[str, pd.DataFrame, ShardRecord]], digest
         samples_per_sweep: rows every sweep must have.
 
     Raises:
-        ValueError: naming the shard file, what it holds and what was expected.
+        ValueError: naming the shard file, what it holds and what was expected; a record
+            with a data digest (every file's) that its rows do not match.
     """
     fix = "delete it and rerun the workflow"
     for k, (name, df, rec) in enumerate(shards):
+        if rec.data_sha256 and data_digest(df) != rec.data_sha256:
+            raise ValueError(f"shard {name}: its rows changed after it was written (data "
+                             f"digest {data_digest(df)[:12]} != {rec.data_sha256[:12]} of its "
+                             f"record: a flipped bit or an edit); {fix}")
         if rec.config_sha256 != digest:
             raise ValueError(f"shard {name}: made from another config (robot, sweeps or sim "
                              f"differ: digest {rec.config_sha256[:12]} != {digest[:12]}); {fix}")

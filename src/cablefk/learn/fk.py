@@ -12,6 +12,7 @@ Units: lengths in m; pose ``[x, y, z]`` in m and ``[alpha, beta, gamma]`` in rad
 from __future__ import annotations
 
 import functools
+import hashlib
 import json
 import timeit
 from collections.abc import Mapping, Sequence
@@ -345,9 +346,11 @@ class FKModel:
 
     # ----------------------------------------------------------------- storage
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready dict: feature set, robot (if needed), and the six regressors."""
+        """JSON-ready dict: feature set, robot (if needed), the six regressors, the domain's
+        calibration and ``sha256``, the :func:`model_digest` of all the rest (checked by
+        :meth:`load`)."""
         self._check_fitted()
-        return {"format": FORMAT, "label": self.label, "outputs": list(OUTPUTS),
+        data = {"format": FORMAT, "label": self.label, "outputs": list(OUTPUTS),
                 "units": list(UNITS), "features": self.features,
                 "n_lengths": int(self._n_lengths),
                 "robot": None if self.robot is None else self.robot.to_config(),
@@ -355,6 +358,8 @@ class FKModel:
                 "models": [m.to_dict() for m in self.models],
                 "domain": {"ik_residual_threshold_m": self.domain_threshold_,
                            **self.domain_calibration_}}
+        data[DIGEST_KEY] = model_digest(data)
+        return data
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any], source: str = "data") -> FKModel:
@@ -410,10 +415,37 @@ class FKModel:
             raise ValueError(f"{path}: not an FK model file (JSON nested too deeply to read; "
                              "a model file is a few levels deep)") from None
         except json.JSONDecodeError as exc:
+            what = ("data follows the model's JSON (something was appended)"
+                    if exc.msg == "Extra data" else "the file is truncated or not an FK model")
             raise ValueError(f"{path}: not valid JSON ({exc.msg} at line {exc.lineno} column "
-                             f"{exc.colno}): the file is truncated or not an FK model; write it "
-                             "again (FKModel.save, or rerun the rule that made it)") from None
-        return cls.from_dict(data, source=str(path))
+                             f"{exc.colno}): {what}; write it again (FKModel.save, or rerun the "
+                             "rule that made it)") from None
+        model = cls.from_dict(data, source=str(path))
+        # After the structural checks, which name what an edit broke; this catches the rest.
+        stored = data.get(DIGEST_KEY)
+        if not isinstance(stored, str):
+            raise ValueError(f"{path}: the FK model file has no content digest ({DIGEST_KEY!r}; "
+                             "written by an older cablefk or edited); write the model again "
+                             "with FKModel.save, or rerun the rule that made it")
+        actual = model_digest(data)
+        if actual != stored:
+            raise ValueError(f"{path}: the FK model file changed after it was written (content "
+                             f"digest {actual[:12]} != {stored[:12]} stored in it: a flipped "
+                             "bit or an edit); write the model again with FKModel.save, or "
+                             "rerun the rule that made it")
+        return model
+
+
+#: Key of a model file's content digest (:func:`model_digest`).
+DIGEST_KEY = "sha256"
+
+
+def model_digest(data: Mapping[str, Any]) -> str:
+    """SHA-256 (hex) of a model dict without its :data:`DIGEST_KEY`: compact JSON, keys
+    sorted, so a file parsed back gives the digest it was written with."""
+    body = {k: v for k, v in data.items() if k != DIGEST_KEY}
+    return hashlib.sha256(json.dumps(body, sort_keys=True, separators=(",", ":"))
+                          .encode()).hexdigest()
 
 
 #: Keys every model file holds besides ``format`` (``label`` is optional).

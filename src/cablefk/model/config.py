@@ -130,11 +130,64 @@ def validate(config: dict[str, Any], section: str | None = None) -> None:
     raise_problems(problems(config, section))
 
 
+class _UniqueKeyLoader(yaml.SafeLoader):
+    """PyYAML's safe loader, refusing a mapping that holds a key twice (PyYAML keeps the last
+    value silently: a pasted block would override the intended one)."""
+
+    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict:
+        seen: dict[Any, int] = {}
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=True)
+            line = key_node.start_mark.line + 1
+            try:
+                first = seen.setdefault(key, line)
+            except TypeError:  # an unhashable key: PyYAML's own error follows
+                continue
+            if first != line:
+                raise ConfigError(f"{self.name}:{line}: duplicate key {key!r} (first at line "
+                                  f"{first}); YAML keeps only the last value: remove one of "
+                                  "them")
+        return super().construct_mapping(node, deep=deep)
+
+
+def read_yaml(path: str | Path) -> Any:
+    """The YAML document in ``path``, duplicate keys refused (:class:`ConfigError` naming the
+    file, the key and the line); a YAML syntax error names the file and the line too."""
+    try:
+        with open(path, encoding="utf-8") as fh:
+            return yaml.load(fh, Loader=_UniqueKeyLoader)  # noqa: S506 (a SafeLoader)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f"{path}:{mark.line + 1}" if mark is not None else str(path)
+        problem = getattr(exc, "problem", None) or str(exc)
+        raise ConfigError(f"{where}: not valid YAML ({problem})") from None
+    except UnicodeDecodeError:
+        raise ConfigError(f"{path}: not a text file (a config is YAML text)") from None
+
+
+def read_config_file(path: str | Path) -> dict[str, Any]:
+    """A config file's mapping (not validated): refused naming the file if it cannot be read,
+    holds duplicate keys, or is empty, comments only, or not a mapping."""
+    try:
+        data = read_yaml(path)
+    except FileNotFoundError:
+        raise ConfigError(f"{path}: no such config file (check the path given to "
+                          "--configfile)") from None
+    except IsADirectoryError:
+        raise ConfigError(f"{path}: is a directory, not a config file") from None
+    except PermissionError:
+        raise ConfigError(f"{path}: cannot be read (permission denied)") from None
+    if data is None:
+        raise ConfigError(f"{path}: the config file is empty (or holds only comments); "
+                          "it must hold a mapping of sections, as config.yaml does")
+    if not isinstance(data, dict):
+        raise ConfigError(f"{path}: expected a mapping of sections at the top level, got a "
+                          f"{type(data).__name__}")
+    return data
+
+
 def load(path: str | Path) -> dict[str, Any]:
     """Read and validate a YAML config file; returns the parsed dict."""
-    with open(path) as fh:
-        config = yaml.safe_load(fh)
-    if not isinstance(config, dict):
-        raise ConfigError(f"{path}: expected a mapping at the top level")
+    config = read_config_file(path)
     validate(config)
     return config
