@@ -69,6 +69,8 @@ dataset:                # the settled dataset (cablefk.data.shards), results/dat
   n_train: 35000        # count, kept samples in the train split (paper: "fewer than 35 thousand")
   n_test: 18000         # count, kept samples in the test split (paper: "about 18 thousand")
   max_samples: 1000000  # count, refuse sweeps that command more samples than this (the paper's sweeps: ~90,000)
+  reach_far_m: 0.05     # m, a converged sample resting farther than this from its commanded point rests 'far' (the paper's robot: mean 8.5 mm, max 29 mm)
+  reach_max_share: 0.1  # fraction, the merge stops the run when more converged samples rest far: the robot cannot hold the EE where the sweeps command it
 
 statics:                # equilibrium solvers (cablefk.physics.statics): eq. 5 multi-start SLSQP, SOCPs
   starts: 16            # SLSQP starts per eq. 5 query (first level, the rest random), count

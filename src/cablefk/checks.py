@@ -221,3 +221,145 @@ def clarabel_settings_exist(cfg: Config) -> Iterator[str]:
         elif type(getattr(known, key)) is int and type(value) is not int:
             yield (f"statics.clarabel.{key}: {value!r} is not a whole number; Clarabel takes "
                    "a count here (write it without a decimal point)")
+
+
+# ------------------------------------------------------------ checks a job would make (issue 23)
+#: Longest MuJoCo time step (s) the settler is trusted with: in a probe on the paper's robot a
+#: 0.2 s step gave no equilibrium at 1 g while 0.05 s settled (the job then blames the lengths).
+MAX_TIMESTEP_S = 0.05
+#: Largest free fall in one time step, ``g * timestep**2`` (m): the probe failed from 3.9 m
+#: (9810 m/s^2 at 20 ms) and settled at 2.45 m (981 m/s^2 at 50 ms); config.yaml's 1.6e-4 m.
+MAX_STEP_FALL_M = 1.0
+#: Most ticks the control benchmark may time (it holds a few arrays of this length).
+MAX_CONTROL_TICKS = 10_000_000
+
+
+@check("control", "sim")
+def control_rate_fits_the_time_step(cfg: Config) -> Iterator[str]:
+    """One control period ``1 / control.rate`` is a whole number (>= 1) of ``sim.timestep``:
+    the plant advances in whole steps (:meth:`cablefk.control.plant.MujocoPlant.advance`)."""
+    rate, dt = float(cfg["control"]["rate"]), float(cfg["sim"]["timestep"])
+    period = 1.0 / rate
+    steps = round(period / dt)
+    if steps < 1 or abs(steps * dt - period) > 1e-9 * max(1.0, period):
+        good = [round(1.0 / (k * dt), 6) for k in (1, 2, 5, 10) if 1.0 / (k * dt) <= 1e6]
+        yield (f"control.rate: {rate:g} Hz gives a control period of {period * 1e3:.6g} ms, "
+               f"not a whole number of sim.timestep = {dt * 1e3:g} ms steps; the plant advances "
+               f"in whole steps: choose a rate of 1 / (k x timestep), e.g. {good} Hz, or change "
+               "sim.timestep")
+
+
+@check("robot", "sim")
+def time_step_and_gravity_can_settle(cfg: Config) -> Iterator[str]:
+    """``sim.timestep`` at most :data:`MAX_TIMESTEP_S` and ``robot.gravity * timestep**2`` at
+    most :data:`MAX_STEP_FALL_M`: beyond them the settler finds no equilibrium, and the job's
+    message ("no equilibrium at the start lengths") would blame the lengths."""
+    dt, g = float(cfg["sim"]["timestep"]), float(cfg["robot"]["gravity"])
+    if dt > MAX_TIMESTEP_S:
+        yield (f"sim.timestep: {dt:g} s is longer than {MAX_TIMESTEP_S} s, where the MuJoCo "
+               "settler stops finding equilibria; use a step of a few ms (config.yaml: 0.004)")
+    elif g * dt**2 > MAX_STEP_FALL_M:
+        yield (f"robot.gravity, sim.timestep: the EE falls g x timestep^2 = {g * dt**2:.3g} m "
+               f"in one step (gravity {g:g} m/s^2, step {dt:g} s), more than "
+               f"{MAX_STEP_FALL_M} m: the settler cannot resolve it; check robot.gravity "
+               "(m/s^2: 9.81 on Earth) or shorten sim.timestep")
+
+
+@check("benchmarks")
+def control_ticks_are_bounded(cfg: Config) -> Iterator[str]:
+    """``benchmarks.control_ticks`` at most :data:`MAX_CONTROL_TICKS` (arrays of that many
+    ticks are allocated; 1e23 would fail inside numpy)."""
+    ticks = int(cfg["benchmarks"]["control_ticks"])
+    if ticks > MAX_CONTROL_TICKS:
+        yield (f"benchmarks.control_ticks: {ticks} ticks is more than {MAX_CONTROL_TICKS:,} "
+               "(the benchmark holds arrays of that length; a few thousand time the loop well)")
+
+
+@check("robot", "workspace")
+def shell_cable_exists(cfg: Config) -> Iterator[str]:
+    """``workspace.shell_cable`` (1-based) names a cable of the robot."""
+    n = len(cfg["robot"]["anchors"])
+    k = int(cfg["workspace"]["shell_cable"])
+    if not 1 <= k <= n:
+        yield (f"workspace.shell_cable: {k}, but the robot has {n} cables (robot.anchors); "
+               f"use 1 to {n} (1-based, as in the paper)")
+
+
+@check("sweeps", "dataset", "learning_curves")
+def learning_curve_sizes_fit_the_split(cfg: Config) -> Iterator[str]:
+    """Every ``learning_curves.sizes`` is at most the samples the sweeps command minus the test
+    split (the curves train on train + spare kept samples; the kept ones are fewer still)."""
+    params = _planned(cfg)
+    if params is None:
+        return
+    room = params.n_samples - int(cfg["dataset"]["n_test"])
+    big = [int(s) for s in cfg["learning_curves"]["sizes"] if int(s) > room]
+    if big:
+        yield (f"learning_curves.sizes: {big} exceed the {room} samples the sweeps command "
+               f"beyond the test split ({params.n_samples} - dataset.n_test "
+               f"{cfg['dataset']['n_test']}); lower them or refine sweeps.spacing")
+
+
+def _feature_count(kind: str, n_cables: int) -> int:
+    """Inputs of an FK model's feature set (cablefk.learn.features)."""
+    return {"lengths": n_cables, "trilateration": 3}.get(kind, 3 + n_cables)
+
+
+@check("robot", "dataset", "lolimot")
+def split_can_fit_the_neurons(cfg: Config) -> Iterator[str]:
+    """The training split holds at least ``neurons x (inputs + 1)`` samples for every model's
+    neuron count (each local linear model has ``inputs + 1`` parameters); with fewer, a fit
+    refuses (:meth:`cablefk.learn.fk.FKModel.fit`) instead of returning a 1-neuron model."""
+    lo, n = cfg["lolimot"], len(cfg["robot"]["anchors"])
+    n_train = int(cfg["dataset"]["n_train"])
+    n_fit = n_train - max(1, round(float(lo["validation_fraction"]) * n_train))
+    needs = [(f"lolimot.paper_neurons.{o}", int(c), n, n_train)
+             for o, c in lo["paper_neurons"].items()]
+    needs += [("lolimot.max_neurons", int(lo["max_neurons"]), n, n_fit),
+              ("lolimot.improved_max_neurons", int(lo["improved_max_neurons"]),
+               _feature_count(str(lo["improved_features"]), n), n_fit)]
+    for key, count, inputs, have in needs:
+        if count * (inputs + 1) > have:
+            yield (f"{key}: {count} neurons of {inputs + 1} parameters each need at least "
+                   f"{count * (inputs + 1)} training samples, but dataset.n_train = {n_train} "
+                   f"gives {have}; raise dataset.n_train or lower {key}")
+            break
+
+
+@check("robot", "control")
+def min_length_allows_the_helix(cfg: Config) -> Iterator[str]:
+    """``control.min_length`` is below every cable length of the helix at zero angles: else
+    every tracking run stops at its first tick and the tracking tables have no rows."""
+    try:
+        robot = Robot.from_config(cfg["robot"])
+        helix = Helix.from_config(cfg["control"]["helix"])
+    except ValueError:
+        return  # reported by robot_builds / tracking_builds
+    floor = float(cfg["control"]["min_length"])
+    times = np.linspace(0.0, helix.duration, HELIX_SAMPLES)
+    p = helix.position(times)
+    L = robot.ik(np.concatenate([p, np.zeros_like(p)], axis=1))
+    low = float(L.min())
+    if floor >= low:
+        i, k = np.unravel_index(int(np.argmin(L)), L.shape)
+        yield (f"control.min_length: {floor:g} m, but cable {k + 1} is {low:.4f} m long on the "
+               f"helix (t = {times[i]:.3g} s): every tracking run would stop at once and its "
+               "tables would have no rows; lower control.min_length (m)")
+
+
+@check("robot", "sweeps")
+def sweeps_below_the_anchors(cfg: Config) -> Iterator[str]:
+    """The highest sweep layer lies below the highest anchor by the attachment reach: a
+    hanging EE's centre of mass cannot rest higher (with anchors at z = 0 below the sweep box
+    every rest pose would mirror its command, 100-200 mm away)."""
+    try:
+        robot = Robot.from_config(cfg["robot"])
+    except ValueError:
+        return
+    top = float(robot.anchors[:, 2].max() + np.linalg.norm(robot.attachments, axis=1).max())
+    z_high = float(cfg["sweeps"]["z"][1])
+    if z_high >= top:
+        yield (f"sweeps.z: the highest layer, z = {z_high:g} m, is not below the anchors "
+               f"(robot.anchors: highest z {robot.anchors[:, 2].max():g} m, plus "
+               f"{top - robot.anchors[:, 2].max():.3g} m of attachment): a hanging end-effector "
+               "cannot rest there; lower sweeps.z or raise robot.anchors")

@@ -202,13 +202,27 @@ def markdown_table(df: pd.DataFrame, floatfmt: str = ".4g",
     return "\n".join([header, rule, *rows]) + "\n"
 
 
+class EmptyTable(ValueError):
+    """A report table with no rows (or no columns): the rule fails instead of writing it."""
+
+
 def write_table(df: pd.DataFrame, csv_path: str | Path, title: str = "", notes: str = "",
-                md_path: str | Path | None = None, floatfmt: str = ".4g") -> None:
+                md_path: str | Path | None = None, floatfmt: str = ".4g",
+                why_empty: str = "") -> None:
     """Write ``df`` as CSV and its Markdown twin (same stem, ``.md``), both atomically.
 
     ``title`` becomes the Markdown heading and ``notes`` a paragraph under the table.
+
+    Raises:
+        EmptyTable: ``df`` has no rows or no columns (a 1-byte CSV, an empty report, exit 0
+            before); the message names the file and ``why_empty``, the rule's own guess at
+            the cause.
     """
     csv_path = Path(csv_path)
+    if df.shape[0] == 0 or df.shape[1] == 0:
+        raise EmptyTable(f"{csv_path}: the table has no {'rows' if df.shape[1] else 'columns'}"
+                         f"; {why_empty or 'the inputs of its rule hold nothing to report'} "
+                         "(nothing was written: fix the config or the inputs and rerun)")
     md_path = Path(md_path) if md_path is not None else csv_path.with_suffix(".md")
     write_csv(df, csv_path)
     parts = [f"# {title}\n" if title else "", markdown_table(df, floatfmt, csv_path.name)]

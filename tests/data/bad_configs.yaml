@@ -115,3 +115,41 @@
 - case: sweep spacing of 1e-12 m (1e11 points along x)
   yaml: "sweeps: {spacing: [1.0e-12, 0.005, 0.01]}"
   key: along x alone
+- case: a count written true (a boolean)
+  yaml: "dataset: {n_train: true}"
+  key: dataset.n_train
+- case: control rate not a whole number of time steps (333 Hz at 4 ms)
+  yaml: "control: {rate: 333.0}"
+  key: control.rate
+- case: control rate faster than the time step (1 kHz at 4 ms)
+  yaml: "control: {rate: 1000.0}"
+  key: control.rate
+- case: a time step of a second
+  yaml: "sim: {timestep: 1.0, tendon_timeconst: 2.0}"
+  key: sim.timestep
+- case: gravity of 100000 m/s^2 (mm/s^2 for m/s^2?) at a 4 ms step
+  yaml: "robot: {gravity: 100000.0}"
+  key: robot.gravity
+- case: 1e23 benchmark ticks
+  yaml: "benchmarks: {control_ticks: 100000000000000000000000}"
+  key: benchmarks.control_ticks
+- case: shell of cable 5 of 4
+  yaml: "workspace: {shell_cable: 5}"
+  key: workspace.shell_cable
+- case: learning-curve size larger than the sweeps beyond the test split
+  yaml: "learning_curves: {sizes: [2000, 80000]}"
+  key: learning_curves.sizes
+- case: a split too small for the paper's neurons (20 samples for 10 neurons)
+  yaml: "dataset: {n_train: 20}"
+  key: lolimot.paper_neurons.x
+- case: minimum cable length above every helix length (5 m, an empty ee_size.csv before)
+  yaml: "control: {min_length: 5.0}"
+  key: control.min_length
+- case: anchors on the floor, below the sweep box (every rest pose mirrors its command)
+  yaml: |
+    robot:
+      anchors: [[-0.13, 0.24, 0.0], [0.13, 0.24, 0.0], [0.13, -0.24, 0.0], [-0.13, -0.24, 0.0]]
+  key: sweeps.z
+- case: reach share above 1
+  yaml: "dataset: {reach_max_share: 1.5}"
+  key: dataset.reach_max_share

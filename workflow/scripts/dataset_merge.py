@@ -1,11 +1,12 @@
 """Rule dataset_merge: shards -> results/dataset.parquet with the seeded train/test split.
 
 Refuses shards that are not exactly the sweeps of this config, once each (a copied, stale or
-foreign shard file), naming the file.
+foreign shard file), naming the file; stops a run whose samples rest far from where the sweeps
+command them (dataset.check_reach, naming robot and sweeps).
 """
 
 from cablefk import files
-from cablefk.data import shards, sweeps
+from cablefk.data import dataset, shards, sweeps
 
 
 def main(sm) -> None:
@@ -16,8 +17,9 @@ def main(sm) -> None:
         n_sweeps=sweep_params.n_sweeps,
         samples_per_sweep=sweep_params.n_samples // sweep_params.n_sweeps)
     params = shards.DatasetParams.from_config(sm.params.dataset)
-    df = shards.assign_split(shards.merge_shards([df for _, df, _ in parts]), params,
-                             sm.params.seed, sm.params.angle_limit_deg)
+    merged = shards.merge_shards([df for _, df, _ in parts])
+    dataset.check_reach(merged, params.reach_far_m, params.reach_max_share)
+    df = shards.assign_split(merged, params, sm.params.seed, sm.params.angle_limit_deg)
     files.write_parquet(df, sm.output[0])
 
 

@@ -34,8 +34,9 @@ def main(sm) -> None:
     (claim_small_ee_closer): a smaller EE follows the IK path more closely.
     """
     write_table(table, sm.output.csv, title="End-effector size study (Fig. 3)",
-                notes=" ".join(notes.split()),
-                md_path=sm.output.md)
+                notes=" ".join(notes.split()), md_path=sm.output.md,
+                why_empty="no open-loop run logged a tick (each stopped before its first, "
+                "e.g. control.min_length above the cable lengths); see the log of ee_size_paths")
 
 
 with rule_log(snakemake):  # noqa: F821

@@ -146,8 +146,43 @@ def pick_example(frame: pd.DataFrame, robot: Robot, angle_limit_deg: float,
     return int(idx[np.argmin(np.linalg.norm(pos - target, axis=1))])
 
 
-def summary(df: pd.DataFrame, angle_limit_deg: float, n_cables: int) -> pd.DataFrame:
-    """``reports/dataset_summary`` rows ``quantity, value, unit`` of a merged dataset."""
+def rest_distances(df: pd.DataFrame) -> FloatArray:
+    """``(k,)`` distance (m) of each converged sample's rest position from its commanded point.
+    """
+    conv = converged_mask(df)
+    rest = df.loc[conv, ["x", "y", "z"]].to_numpy(dtype=float)
+    cmd = df.loc[conv, ["commanded_x", "commanded_y", "commanded_z"]].to_numpy(dtype=float)
+    return np.linalg.norm(rest - cmd, axis=1)
+
+
+def check_reach(df: pd.DataFrame, far_m: float, max_share: float) -> None:
+    """Refuse a dataset where more than ``max_share`` of the converged samples rest farther
+    than ``far_m`` (m) from their commanded point: the robot cannot hold the EE where the
+    sweeps command it (e.g. anchors below the sweep box, where every rest pose mirrors its
+    command), so a model trained on it would learn another workspace than the one asked for.
+
+    Raises:
+        ValueError: naming ``robot`` and ``sweeps``, the share, the distances and the keys.
+    """
+    d = rest_distances(df)
+    if d.size == 0:
+        return  # no converged sample: the split refuses the dataset, saying so
+    far = int(np.sum(d > far_m))
+    share = far / d.size
+    if share > max_share:
+        raise ValueError(
+            f"robot, sweeps: {far} of {d.size} converged samples ({100 * share:.1f} %) rest "
+            f"farther than dataset.reach_far_m = {far_m * 1e3:g} mm from their commanded point "
+            f"(median {np.median(d) * 1e3:.1f} mm, max {d.max() * 1e3:.1f} mm), more than "
+            f"dataset.reach_max_share = {100 * max_share:g} %: the robot cannot hold the "
+            "end-effector where the sweeps command it (anchors below or beside the sweep box?); "
+            "move robot.anchors or the sweeps bounds, or raise the two keys if this is meant")
+
+
+def summary(df: pd.DataFrame, angle_limit_deg: float, n_cables: int,
+            far_m: float | None = None) -> pd.DataFrame:
+    """``reports/dataset_summary`` rows ``quantity, value, unit`` of a merged dataset; with
+    ``far_m`` (m, ``dataset.reach_far_m``) also the reachability rows (:func:`check_reach`)."""
     conv = df["converged"].to_numpy(dtype=bool)
     keep = kept_mask(df, angle_limit_deg)
     rows: list[tuple[str, float, str]] = [
@@ -176,6 +211,17 @@ def summary(df: pd.DataFrame, angle_limit_deg: float, n_cables: int) -> pd.DataF
              ("commanded-to-settled shift, kept: max", _stat(np.max, shift), "mm"),
              ("settle steps, converged: mean", _stat(np.mean, df.loc[conv, "steps"]), "steps"),
              ("residual, converged: max", _stat(np.max, df.loc[conv, "residual"]), "-")]
+    if far_m is not None:
+        reach = rest_distances(df) * 1e3
+        rows += [("rest-to-commanded distance, converged: median", _stat(np.median, reach),
+                  "mm"),
+                 ("rest-to-commanded distance, converged: 95th percentile",
+                  _stat(lambda v: np.percentile(v, 95), reach), "mm"),
+                 ("rest-to-commanded distance, converged: max", _stat(np.max, reach), "mm"),
+                 (f"converged resting farther than {far_m * 1e3:g} mm (dataset.reach_far_m)",
+                  int(np.sum(reach > far_m * 1e3)), "samples"),
+                 ("converged resting farther than dataset.reach_far_m: share",
+                  _stat(lambda v: 100.0 * np.mean(v > far_m * 1e3), reach), "%")]
     return pd.DataFrame(rows, columns=["quantity", "value", "unit"])
 
 

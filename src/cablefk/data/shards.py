@@ -44,6 +44,8 @@ class DatasetParams:
     n_train: int
     n_test: int
     max_samples: int = 1_000_000
+    reach_far_m: float = 0.05
+    reach_max_share: float = 0.1
 
     def __post_init__(self) -> None:
         for name in ("shards", "n_train", "n_test", "max_samples"):
@@ -51,6 +53,13 @@ class DatasetParams:
             if (not isinstance(value, int | np.integer) or isinstance(value, bool | np.bool_)
                     or value < 1):
                 raise ValueError(f"dataset.{name}: must be a positive integer, got {value!r}")
+        far, share = self.reach_far_m, self.reach_max_share
+        if isinstance(far, bool) or not isinstance(far, int | float) or not far > 0 or \
+                not np.isfinite(far):
+            raise ValueError(f"dataset.reach_far_m: must be a positive number (m), got {far!r}")
+        if isinstance(share, bool) or not isinstance(share, int | float) or not 0 <= share <= 1:
+            raise ValueError(f"dataset.reach_max_share: must be a fraction in [0, 1], got "
+                             f"{share!r}")
 
     @classmethod
     def from_config(cls, section: Mapping[str, Any]) -> DatasetParams:

@@ -162,6 +162,11 @@ class FKModel:
         after every neuron (see :meth:`select_by_validation`); with ``rule`` too, each
         output grows only until the rule says its held-out RMSE stopped falling (at most
         ``n_neurons``; see :func:`select_by_rule`).
+
+        Raises:
+            ValueError: fewer samples than ``n_neurons x (inputs + 1)`` for some output (each
+                local linear model has ``inputs + 1`` parameters): such a fit would stop at a
+                neuron or two and pass for a result.
         """
         L = self._lengths(L, "L")
         if L.ndim != 2:
@@ -169,6 +174,13 @@ class FKModel:
         self._n_lengths = L.shape[1]
         poses = self._poses(poses, L.shape[0], "poses")
         F = self._transform(L)
+        per = F.shape[1] + 1  # parameters of one local linear model
+        if L.shape[0] < max(self.n_neurons) * per:
+            j = int(np.argmax(self.n_neurons))
+            raise ValueError(f"n_neurons: {self.n_neurons[j]} neurons of output {OUTPUTS[j]} "
+                             f"have {per} parameters each and need at least "
+                             f"{self.n_neurons[j] * per} training samples, got {L.shape[0]}; "
+                             "fit on more samples or ask for fewer neurons")
         Fv = pv = None
         if (L_val is None) != (poses_val is None):
             raise ValueError("L_val, poses_val: give both or neither")
