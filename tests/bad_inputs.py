@@ -26,6 +26,7 @@ import yaml
 from cablefk import files
 from cablefk.checks import check_config, check_config_files
 from cablefk.cli import main as cli_main
+from cablefk.cli import snakemake_arg_problems
 from cablefk.data import shards, sweeps
 from cablefk.learn.fk import FKModel
 from cablefk.model.config import ConfigError
@@ -337,9 +338,40 @@ def config_file_cases() -> list[Case]:
     ]
 
 
+def _run(folder: Path, *argv: str) -> str:
+    """The one problem ``cablefk run ARGV`` names (in ``folder``, with an empty and a
+    duplicate-key config file there)."""
+    (folder / "empty.yaml").write_text("")
+    (folder / "dup.yaml").write_text("robot:\n  mass: 0.6\n  mass: 5.0\n")
+    (folder / "ok.yaml").write_text("seed: 3\n")
+    args = [a.replace("<dir>", str(folder)) for a in argv]
+    problems = snakemake_arg_problems(args)
+    assert len(problems) == 1, problems
+    return "cablefk run: error: " + problems[0]
+
+
+def run_cases() -> list[Case]:
+    """Snakemake command lines it refuses with a traceback (or misreads)."""
+    g = "Command line: `cablefk run SNAKEMAKE-ARGS` (exit 2, one line per problem)"
+    return [
+        Case(g, "`--configfile` of an empty file", "empty.yaml",
+             lambda d: _run(d, "--configfile", "<dir>/empty.yaml")),
+        Case(g, "`--configfile` of a missing overlay", "missing.yaml",
+             lambda d: _run(d, "--configfile", "<dir>/missing.yaml")),
+        Case(g, "`--configfile` with a duplicate key", "duplicate key",
+             lambda d: _run(d, "--configfile", "<dir>/dup.yaml")),
+        Case(g, "a target after `--configfile`", "put the targets first",
+             lambda d: _run(d, "--configfile", "<dir>/ok.yaml", "figures/fig13.png")),
+        Case(g, "`--config robot.mass=5`", "top-level", lambda d: _run(d, "--config",
+                                                                       "robot.mass=5")),
+        Case(g, "a bare `--config seed`", "name=value", lambda d: _run(d, "--config", "seed")),
+    ]
+
+
 def other_cases() -> list[Case]:
     """Every case outside the config."""
-    return cli_cases() + library_cases() + shard_cases() + config_file_cases()
+    return (cli_cases() + library_cases() + shard_cases() + config_file_cases()
+            + run_cases())
 
 
 # ------------------------------------------------------------------------- the doc

@@ -197,3 +197,20 @@ def test_loop_records_per_tick_whether_its_feedback_was_extrapolated():
     expected = run.frame["lm1"].to_numpy() > est.limit
     assert flags.dtype == "boolean" and list(flags) == list(expected)
     assert expected.any() and not expected.all()
+
+
+@pytest.mark.parametrize("lengths", [["1e200"] * 4, ["1e300", "0.3", "0.3", "0.3"],
+                                     ["1e155"] * 4])
+def test_absurd_finite_lengths_are_flagged_not_called_nan(model_path, lengths, capsys):
+    status = main(["fk", str(model_path), *lengths])
+    captured = capsys.readouterr()
+    assert "NaN or infinite" not in captured.err + captured.out
+    assert status == EXIT_EXTRAPOLATED and "domain = extrapolated" in captured.out
+
+
+def test_huge_balls_are_feasible_and_one_huge_ball_does_not_hide_infeasibility(fitted):
+    from cablefk.learn.domain import _infeasible
+
+    model, _ = fitted
+    L = np.array([[1e200] * 4, [1e300, 0.1, 0.3, 0.1], [0.4, 0.4, 0.4, 0.4], [0.1, 0.3, 0.1, 0.3]])
+    assert _infeasible(model.robot, L).tolist() == [False, True, False, True]

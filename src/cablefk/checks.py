@@ -54,13 +54,13 @@ def check(*sections: str) -> Callable[[Check], Check]:
     return register
 
 
-def check_config(cfg: Config) -> None:
+def check_config(cfg: Config, overrides: Any = None) -> None:
     """Refuse ``cfg`` with one :class:`~cablefk.model.config.ConfigError` listing every problem.
 
     The schema runs first; the other checks trust its types, so they run only on a config that
-    passes it.
+    passes it. ``overrides``: the command line's ``--config`` values, for the hints.
     """
-    _config.raise_problems(_config.problems(cfg))
+    _config.raise_problems(_config.problems(cfg, overrides=overrides))
     lines = [line for _, fn in CHECKS for line in fn(cfg)]
     _config.raise_problems(list(dict.fromkeys(lines)))  # a constructor may repeat another's
 

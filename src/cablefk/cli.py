@@ -3,7 +3,13 @@
     cablefk fk results/fk_model.json 0.39 0.40 0.41 0.40
 
 prints the pose of the end-effector for the given cable lengths (m): x, y, z in mm and
-alpha, beta, gamma in deg (``--si`` for m and rad, ``--json`` for a JSON object in SI units).
+alpha, beta, gamma in deg (``--si`` for m and rad, ``--json`` for a JSON object in SI units),
+and flags an answer outside the model's domain (exit 3, or 4 where no pose has the lengths).
+
+    cablefk run figures/fig13_tracking_errors.png --cores 2 --configfile my.yaml
+
+runs snakemake after checking what it would refuse with a traceback: config files (missing,
+empty, duplicate keys, a target written after --configfile) and --config overrides.
 """
 
 from __future__ import annotations
@@ -22,6 +28,12 @@ from cablefk.model.robot import check_lengths
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="cablefk", description=__doc__.split("\n")[0])
     sub = parser.add_subparsers(dest="command", required=True)
+    run = sub.add_parser("run", help="snakemake with its config files and --config overrides "
+                         "checked first (a clear message instead of a traceback)",
+                         prefix_chars="+")  # every argument goes to snakemake
+    run.add_argument("snakemake_args", nargs=argparse.REMAINDER,
+                     help="arguments of snakemake, e.g. figures/fig13_tracking_errors.png "
+                          "--cores 2 --configfile my.yaml")
     fk = sub.add_parser("fk", help="pose of the end-effector for given cable lengths")
     fk.add_argument("model", help="FK model file (JSON), e.g. results/fk_model.json")
     fk.add_argument("lengths", nargs="+", type=float, help="cable lengths in m, in cable order")
@@ -108,6 +120,79 @@ def format_solution(sol, si: bool = False, as_json: bool = False) -> str:
     return "\n".join(lines)
 
 
+#: Options of snakemake that take config files, and that take ``name=value`` overrides.
+_CONFIGFILE_OPTIONS = ("--configfile", "--configfiles")
+_CONFIG_OPTIONS = ("--config", "-C")
+_CONFIG_SUFFIXES = (".yaml", ".yml", ".json")
+
+
+def _option_values(argv: Sequence[str], names: Sequence[str]) -> list[tuple[str, str]]:
+    """``(option, value)`` of every value given to one of ``names`` (``--opt a b`` and
+    ``--opt=a``; the values run to the next word starting with ``-``)."""
+    out, current = [], None
+    for word in argv:
+        head, eq, tail = word.partition("=")
+        if word.startswith("-") and head in names and eq:
+            out.append((head, tail))
+            current = None
+        elif word in names:
+            current = word
+        elif word.startswith("-"):
+            current = None
+        elif current is not None:
+            out.append((current, word))
+    return out
+
+
+def snakemake_arg_problems(argv: Sequence[str]) -> list[str]:
+    """What snakemake would refuse with a traceback (or misread) in its command line: config
+    files that are missing, empty, duplicate a key or are no config at all (a target written
+    after ``--configfile``), and ``--config`` overrides that are not ``name=value``."""
+    from cablefk.model.config import ConfigError, read_config_file
+
+    lines = []
+    for option, value in _option_values(argv, _CONFIGFILE_OPTIONS):
+        if not value.lower().endswith(_CONFIG_SUFFIXES):
+            lines.append(f"{option} {value}: not a config file (.yaml, .yml or .json); "
+                         f"snakemake reads every word after {option} as a config file: put the "
+                         "targets first (cablefk run TARGET ... --configfile a.yaml)")
+            continue
+        try:
+            read_config_file(value)
+        except ConfigError as exc:
+            lines.append(f"{option} {exc}")
+    for option, value in _option_values(argv, _CONFIG_OPTIONS):
+        name, eq, rest = value.partition("=")
+        if not eq:
+            lines.append(f"{option} {value}: expected name=value (e.g. {option} {value}=3); "
+                         "snakemake takes no bare key")
+        elif "." in name and name.replace(".", "_").isidentifier():
+            section, _, key = name.partition(".")
+            lines.append(f"{option} {value}: snakemake overrides only top-level keys (no dotted "
+                         f"paths) and reads the values inside a nested override "
+                         f"({section}={{...}}) as text; write the override in a file: "
+                         f"--configfile over.yaml holding '{section}: {{{key}: {rest}}}'")
+        elif not name.isidentifier():
+            lines.append(f"{option} {value}: {name!r} is not a config key (a top-level name "
+                         "such as seed or robot, then =value)")
+    return lines
+
+
+def run_snakemake(argv: Sequence[str]) -> int:
+    """``snakemake ARGV`` (the one beside this Python) after :func:`snakemake_arg_problems`:
+    each problem printed as one line and exit 2 instead of a traceback."""
+    import subprocess
+    from pathlib import Path
+
+    problems = snakemake_arg_problems(argv)
+    for line in problems:
+        print(f"cablefk run: error: {line}", file=sys.stderr)
+    if problems:
+        return 2
+    exe = Path(sys.executable).with_name("snakemake")
+    return subprocess.call([str(exe) if exe.exists() else "snakemake", *argv])
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``cablefk`` console script; returns the exit status.
 
@@ -118,6 +203,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     ``--exact`` prints the solver's status (``infeasible`` is proved there) and returns 0.
     """
     args = _parser().parse_args(argv)
+    if args.command == "run":
+        return run_snakemake(args.snakemake_args)
     try:
         model = FKModel.load(args.model)
         lengths = check_lengths(np.array(args.lengths, dtype=float), model.n_cables,

@@ -6,6 +6,8 @@ half-way never leaves a partial file that a rerun would trust.
 
 from __future__ import annotations
 
+import contextlib
+import errno
 import json
 import os
 import secrets
@@ -42,14 +44,41 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
     The file gets the mode a plain ``open`` would give it (0666 minus the umask).
     """
     target = Path(path)
-    target.parent.mkdir(parents=True, exist_ok=True)
-    tmp = _create_beside(target)
+    try:
+        target.parent.mkdir(parents=True, exist_ok=True)
+        tmp = _create_beside(target)
+    except OSError as exc:
+        raise DiskError.of(exc, target) from None
     try:
         yield tmp
         os.replace(tmp, target)
+    except OSError as exc:
+        raise DiskError.of(exc, target) from None
     finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
+        with contextlib.suppress(OSError):
+            if os.path.exists(tmp):
+                os.remove(tmp)
+
+
+class DiskError(OSError):
+    """A file that cannot be written (read-only file system, no permission, full disk); the
+    message names the path and the fix instead of a bare ``OSError`` traceback."""
+
+    #: The fix per errno.
+    FIXES = {errno.EROFS: "the file system is read-only: run in a writable checkout (or give "
+                          "snakemake --directory on a writable disk)",
+             errno.EACCES: "no permission to write there: fix the folder's permissions or run "
+                           "elsewhere",
+             errno.EPERM: "no permission to write there: fix the folder's permissions or run "
+                          "elsewhere",
+             errno.ENOSPC: "the disk is full: free some space and rerun",
+             errno.EDQUOT: "the disk quota is exhausted: free some space and rerun"}
+
+    @classmethod
+    def of(cls, exc: OSError, path: Path) -> DiskError:
+        """The error of ``exc`` raised while writing ``path``."""
+        fix = cls.FIXES.get(exc.errno or 0, "check the disk and the path")
+        return cls(exc.errno, f"cannot write {path}: {exc.strerror or exc}; {fix}")
 
 
 #: Significant digits of every float a table is written with (CSV and Markdown). With 7 digits
@@ -355,8 +384,10 @@ def rule_log(sm: Any) -> Iterator[None]:
         sys.stderr = fh
         try:
             yield
-        except BaseException:
+        except BaseException as exc:
             traceback.print_exc(file=fh)
+            if isinstance(exc, ValueError | OSError):  # a fault the user can fix: say it
+                print(f"Error: {' '.join(str(exc).split())} (log: {logs[0]})", file=saved)
             raise
         finally:
             sys.stderr = saved

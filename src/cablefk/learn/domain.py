@@ -74,6 +74,10 @@ class Domain:
                        "range the model was fitted on (lengths are in m)")
         if pick(self.far):
             r = float(self.ik_residual if i is None else np.asarray(self.ik_residual)[i])
+            if not np.isfinite(r):
+                out.append("far from the training set: the model gives no finite pose for "
+                           "these lengths")
+                return out
             out.append(f"far from the training set: the IK of the answer misses the lengths by "
                        f"{r * 1e3:.3g} mm, above the {self.threshold * 1e3:.3g} mm the "
                        "training data reach")
@@ -113,8 +117,9 @@ def _extrapolated(model, L: FloatArray) -> NDArray:
     if model.features in ("lengths", "trilateration+lengths"):
         feats, lo, hi = L, lo[-n:], hi[-n:]
     else:
-        feats = model._transform(L)
-    return np.any((feats < lo) | (feats > hi), axis=1)
+        with np.errstate(all="ignore"):
+            feats = model._transform(L)
+    return np.any((feats < lo) | (feats > hi) | ~np.isfinite(feats), axis=1)
 
 
 _BOXES: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
@@ -124,19 +129,34 @@ _BALL_CHUNK = 20_000
 
 
 def _infeasible(robot: Robot, L: FloatArray) -> NDArray:
-    """``(m,)`` bool: the outer balls of eq. 6 of lengths ``(m, n)`` do not intersect."""
-    out = np.empty(len(L), dtype=bool)
-    for s in range(0, len(L), _BALL_CHUNK):
-        part = L[s:s + _BALL_CHUNK]
-        _, feasible = lowest_point_in_balls(robot.anchors, outer_radii(robot, part))
-        out[s:s + _BALL_CHUNK] = ~np.asarray(feasible, dtype=bool)
+    """``(m,)`` bool: the outer balls of eq. 6 of lengths ``(m, n)`` do not intersect.
+
+    Two exact reductions first, so that absurd radii (1e200 m) cannot overflow the closed-form
+    candidates: a set where some anchor lies in every ball intersects; and a ball that
+    contains another (``r_i >= |a_i - a_j| + r_j``) does not change the intersection, so its
+    radius is lowered to that bound (then every radius is below twice the anchors' span).
+    """
+    a = robot.anchors
+    dist = np.linalg.norm(a[:, None, :] - a[None, :, :], axis=-1)  # (n, n)
+    r = outer_radii(robot, L)  # (m, n)
+    common = np.any(np.all(r[:, :, None] >= dist[None, :, :], axis=1), axis=1)
+    bound = np.min(dist[None, :, :] + r[:, None, :]
+                   + np.where(np.eye(len(a), dtype=bool), np.inf, 0.0)[None], axis=2)
+    r = np.minimum(r, bound) if len(a) > 1 else r
+    out = np.zeros(len(L), dtype=bool)
+    rest = np.flatnonzero(~common)
+    for s in range(0, len(rest), _BALL_CHUNK):
+        rows = rest[s:s + _BALL_CHUNK]
+        with np.errstate(all="ignore"):
+            _, feasible = lowest_point_in_balls(a, r[rows])
+        out[rows] = ~np.asarray(feasible, dtype=bool)
     return out
 
 
 def ik_residual(robot: Robot, L: FloatArray, poses: FloatArray) -> FloatArray:
     """``(m,)`` ``max_i |L_i - IK_i(pose)|`` (m) of lengths ``(m, n)`` and poses ``(m, 6)``;
     NaN where a pose is not finite."""
-    with np.errstate(invalid="ignore"):
+    with np.errstate(all="ignore"):
         finite = np.all(np.isfinite(poses), axis=1)
         safe = np.where(finite[:, None], poses, 0.0)
         r = np.max(np.abs(L - robot.ik(safe)), axis=1)

@@ -307,10 +307,9 @@ class FKModel:
             infeasible = _infeasible(self.robot, L2)
             resid = ik_residual(self.robot, L2, P)
         with np.errstate(invalid="ignore"):
-            far = (np.zeros(len(L2), dtype=bool) if threshold is None
-                   else ~(resid <= threshold))  # a NaN residual (non-finite pose) is far
-        if self.robot is None:
-            far = np.zeros(len(L2), dtype=bool)
+            far = (np.zeros(len(L2), dtype=bool) if threshold is None or self.robot is None
+                   else resid > threshold)
+        far |= ~np.all(np.isfinite(P), axis=1)  # no pose at all: as far as it gets
         if arr.ndim == 1:
             return Domain(bool(outside[0]), bool(infeasible[0]), float(resid[0]),
                           bool(far[0]), threshold, self.robot is not None)
@@ -323,7 +322,12 @@ class FKModel:
         ``domain.extrapolated`` (and ``domain.reasons()``) before trusting it.
         """
         arr = self._lengths(L, "L")
-        pose = self.predict(arr)
+        try:
+            pose = self.predict(arr)
+        except ValueError:
+            # Finite lengths whose features overflow (1e200 m): no number to give, but a
+            # flagged answer, not a message blaming NaN lengths.
+            pose = np.full(arr.shape[:-1] + (6,), np.nan)
         return pose, self.domain(arr, pose)
 
     def extrapolated(self, L: ArrayLike) -> Any:

@@ -58,6 +58,25 @@ _Validator = jsonschema.validators.extend(
     type_checker=jsonschema.Draft202012Validator.TYPE_CHECKER.redefine("integer", _is_integer))
 
 
+def _from_nested_override(parts: tuple[Any, ...], overrides: Any) -> bool:
+    """The key path ``parts`` lies inside a mapping given on the command line as
+    ``--config "section={key: value}"`` (whose inner values Snakemake keeps as text)."""
+    node, depth = overrides, 0
+    for part in parts:
+        if not isinstance(node, dict) or part not in node:
+            return False
+        node, depth = node[part], depth + 1
+    return depth >= 2
+
+
+def _override_hint(key: str) -> str:
+    section, _, rest = key.partition(".")
+    return (f"; Snakemake reads the values inside a nested --config override "
+            f"(--config \"{section}={{...}}\") as text, so a number given there arrives as a "
+            f"string: write the override in a file instead (--configfile over.yaml with "
+            f"'{section}: {{{rest}: ...}}')")
+
+
 def _hint(error: jsonschema.ValidationError) -> str:
     """The fix for a schema error, where the bare message does not say it."""
     value = error.instance
@@ -72,6 +91,9 @@ def _hint(error: jsonschema.ValidationError) -> str:
         return "; a quoted number is a string: remove the quotes"
     if error.validator == "type" and isinstance(value, float) and "integer" in str(
             error.validator_value):
+        if math.isfinite(value) and abs(value) >= 2.0**53:
+            return (f"; {value:g} is beyond any count this config can use (YAML reads a "
+                    "number with an exponent as a float): write a whole number")
         return "; a count is written as a whole number without a decimal point (e.g. 2, not 2.0)"
     if error.validator == "additionalProperties" and isinstance(value, dict):
         known = sorted(error.schema.get("properties", {}))
@@ -99,8 +121,12 @@ def non_finite(value: Any, parts: tuple[Any, ...] = ()) -> Iterator[str]:
             yield from non_finite(item, (*parts, i))
 
 
-def problems(config: Any, section: str | None = None) -> list[str]:
-    """Every schema problem of ``config`` (or of one top-level ``section``), one line each."""
+def problems(config: Any, section: str | None = None, overrides: Any = None) -> list[str]:
+    """Every schema problem of ``config`` (or of one top-level ``section``), one line each.
+
+    ``overrides``: the command line's ``--config`` values (Snakemake's
+    ``workflow.config_settings.overwrite_config``), so a hint can say where a value came from.
+    """
     full = schema()
     if section is None:
         sub = full
@@ -110,7 +136,13 @@ def problems(config: Any, section: str | None = None) -> list[str]:
     prefix = (section,) if section else ()
     errors = sorted(_Validator(sub).iter_errors(config),
                     key=lambda e: list(map(str, e.absolute_path)))
-    lines = [f"{key_path((*prefix, *e.absolute_path))}: {e.message}{_hint(e)}" for e in errors]
+    lines = []
+    for e in errors:
+        parts = (*prefix, *e.absolute_path)
+        hint = (_override_hint(key_path(parts))
+                if e.validator == "type" and isinstance(e.instance, str)
+                and _from_nested_override(parts, overrides) else _hint(e))
+        lines.append(f"{key_path(parts)}: {e.message}{hint}")
     return lines + list(non_finite(config, prefix))
 
 
