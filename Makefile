@@ -25,8 +25,25 @@ $(STAMP): pyproject.toml setup.py requirements.lock src/cablefk/learn/_fastfk.c 
 # directly, never lose it). The README's headline table is then refreshed from
 # reports/headline.md, and the HTML report built (reports/report.html, git-ignored: it
 # bundles the committed figures, ~8 MB).
+#
+# An interrupted or failed run leaves every committed output in place: Snakemake deletes a job's
+# outputs before it reruns it (--forceall: every job) and those of a failed or interrupted job.
+# The tracked figures/ and reports/ are saved first (tar keeps their times) and any missing when
+# the recipe ends, however it ends (an error, Ctrl-C, SIGTERM, SIGHUP), is put back as it was;
+# `git status` then shows only what finished jobs rewrote. A put-back file keeps its old time, so
+# the next run rebuilds it. SIGKILL cannot be caught: `git checkout -- figures reports` then.
 reproduce: $(STAMP)
-	@full=1; force=--forceall; [ -d results ] && full=0 && force=; started=$$($(BIN)/python -c 'import time; print(time.time())'); \
+	@backup=$$(mktemp "$${TMPDIR:-/tmp}/cablefk-reproduce.XXXXXX") || exit 1; \
+	git ls-files -z -- figures reports | tar --null -T - -cf "$$backup" || { rm -f "$$backup"; exit 1; }; \
+	restore() { \
+	  missing=$$(git ls-files --deleted -- figures reports | wc -l); \
+	  if [ "$$missing" -gt 0 ]; then \
+	    git ls-files -z --deleted -- figures reports | tar -xf "$$backup" --null -T - && \
+	    echo "make reproduce: put back $$missing committed output(s) the run had removed; git status shows what finished jobs rewrote" >&2; \
+	  fi; rm -f "$$backup"; }; \
+	trap 'status=$$?; trap - EXIT; restore; exit $$status' EXIT; \
+	trap 'exit 130' INT; trap 'exit 143' TERM; trap 'exit 129' HUP; \
+	full=1; force=--forceall; [ -d results ] && full=0 && force=; started=$$($(BIN)/python -c 'import time; print(time.time())'); \
 	$(BIN)/snakemake --workflow-profile workflow/profiles/default --cores $(CORES) --configfile config.yaml $$force && \
 	{ [ $$full = 0 ] || $(BIN)/python -m cablefk.report.provenance full-rebuild reports/full_rebuild.json --started $$started; } && \
 	$(BIN)/python -m cablefk.report.readme README.md headline=reports/headline.md && \
