@@ -214,3 +214,30 @@ def test_huge_balls_are_feasible_and_one_huge_ball_does_not_hide_infeasibility(f
     model, _ = fitted
     L = np.array([[1e200] * 4, [1e300, 0.1, 0.3, 0.1], [0.4, 0.4, 0.4, 0.4], [0.1, 0.3, 0.1, 0.3]])
     assert _infeasible(model.robot, L).tolist() == [False, True, False, True]
+
+
+def test_the_compiled_query_refuses_non_positive_lengths_itself(fitted):
+    from cablefk.learn import kernel
+
+    model, L = fitted
+    if model._query is None:
+        pytest.skip("no compiled kernel (CABLEFK_NO_EXTENSION or no compiler)")
+    bad = np.ascontiguousarray(np.r_[L[0][:2], 0.0, L[0][3:]])
+    with pytest.raises(ValueError, match=r"^L: cable lengths must be positive \(m\)$"):
+        model._query.one(bad)
+    with pytest.raises(ValueError, match="NaN or infinite"):
+        model._query.one(np.r_[L[0][:3], np.nan])
+    f = model._fused
+    bare = kernel.build(f.centre, f.inv2, f.W, f.offsets, kind=model._transform.kind,
+                        tri=model._transform.tri.packed(), n_in=4, name="L")
+    assert bare.one(bad).shape == (6,)  # the check is the model's, not every kernel's
+
+
+def test_fast_path_costs_reports_the_checks_share(fitted):
+    from cablefk.learn.fk import fast_path_costs
+
+    model, L = fitted
+    costs = fast_path_costs(model, L[:50], 200)
+    assert set(costs) == {"predict_us", "kernel_only_us", "length_check_us",
+                          "length_check_pct", "predict_checked_us"}
+    assert costs["predict_us"] > 0 and np.isfinite(costs["length_check_pct"])

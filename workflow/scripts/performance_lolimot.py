@@ -68,8 +68,9 @@ def main(sm) -> None:
     {grid_times}. `eq5_query_us`:
     median of {EQ5_QUERIES} eq. 5 multi-start SLSQP solves ({params.starts} starts) in the same run;
     `speedup_ratio` = eq5_query_us / single_query_us. `kernel_only_us`: the compiled query
-    without predict's checks; `length_check_us`: the fast path's test for non-positive lengths
-    alone, `length_check_pct` its share of `single_query_us` (goal <= 10 %);
+    built without the length check; `length_check_us`: what refusing non-positive lengths adds
+    to a query (checked minus unchecked kernel, interleaved), `length_check_pct` its share of
+    `single_query_us` (goal <= 10 %);
     `predict_checked_us`: `FKModel.predict_checked` (answer and domain flags, the CLI's call).
     """
     write_table(table, sm.output[0], title="LoLiMoT timing", notes=notes, md_path=sm.output[1])

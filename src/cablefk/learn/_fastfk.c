@@ -57,6 +57,7 @@ typedef struct {
     double *negs;   /* (p, Kp) */
     double *W;      /* (p + 1, Kp): intercept row, then one slope row per feature */
     char name[32];  /* the input's name in error messages */
+    int positive;   /* 1: refuse inputs that are not > 0 (cable lengths; status -3) */
 } Kernel;
 
 static inline v4d load4(const double *a)
@@ -129,12 +130,17 @@ static void features(const Kernel *k, const double *L, double *f)
 }
 
 /* Outputs of one sample. buf: 3 Kp doubles of scratch. Returns 0; -1 for non-finite input;
- * -2 when every validity of an output overflows (input absurdly far from the data). */
+ * -2 when every validity of an output overflows (input absurdly far from the data); -3 for an
+ * input that is not > 0 when the kernel was built with positive=1 (one compare per length). */
 CABLEFK_CLONES
 static int eval_one(const Kernel *k, const double *L, double *out, double *buf)
 {
     double f[MAX_IN + 3];
     const int p = k->p, Kp = k->Kp;
+    if (k->positive)
+        for (int i = 0; i < k->n_in; i++)
+            if (!(L[i] > 0.0)) /* also false for NaN, which -1 names below */
+                return isnan(L[i]) ? -1 : -3;
     features(k, L, f);
     for (int i = 0; i < p; i++)
         if (!isfinite(f[i]))
@@ -287,14 +293,15 @@ static int set_offsets(Kernel *self, PyObject *offset, int **real)
 static int Kernel_init(Kernel *self, PyObject *args, PyObject *kwds)
 {
     static char *kwlist[] = {"mode", "n_in", "tri", "offset", "centre", "negs", "W", "name",
-                             NULL};
-    int mode, n_in, *real = NULL, status = -1;
+                             "positive", NULL};
+    int mode, n_in, positive = 0, *real = NULL, status = -1;
     PyObject *tri, *offset, *centre, *negs, *W;
     const char *name = "x";
     PyArrayObject *a_tri = NULL, *a_c = NULL, *a_s = NULL, *a_w = NULL;
-    if (!PyArg_ParseTupleAndKeywords(args, kwds, "iiOOOOO|s", kwlist, &mode, &n_in, &tri, &offset,
-                                     &centre, &negs, &W, &name))
+    if (!PyArg_ParseTupleAndKeywords(args, kwds, "iiOOOOO|sp", kwlist, &mode, &n_in, &tri, &offset,
+                                     &centre, &negs, &W, &name, &positive))
         return -1;
+    self->positive = positive;
     snprintf(self->name, sizeof self->name, "%s", name);
     if (self->offset != NULL) {
         PyErr_SetString(PyExc_RuntimeError, "Kernel: already initialised");
@@ -356,8 +363,9 @@ static int is_rows(PyObject *obj, int ndim, npy_intp width, int writable)
 /* ValueError for an eval_one status (row < 0: a single sample). */
 static PyObject *set_error(const Kernel *k, int status, npy_intp row)
 {
-    const char *why = status == -1 ? "contains NaN or infinite values"
-                                   : "lies too far from the training data (validities overflow)";
+    const char *why = status == -1   ? "contains NaN or infinite values"
+                      : status == -3 ? "cable lengths must be positive (m)"
+                                     : "lies too far from the training data (validities overflow)";
     if (row < 0)
         PyErr_Format(PyExc_ValueError, "%s: %s", k->name, why);
     else

@@ -120,7 +120,7 @@ class FKModel:
         self._query = _kernel.build(
             f.centre, f.inv2, f.W, f.offsets, kind="lengths" if tr is None else tr.kind,
             tri=None if tr is None or tr.tri is None else tr.tri.packed(),
-            n_in=self._n_lengths, name="L")
+            n_in=self._n_lengths, name="L", positive=True)
 
     def __getstate__(self) -> dict[str, Any]:
         state = dict(self.__dict__)
@@ -271,15 +271,15 @@ class FKModel:
         fused = self._fused
         if fused is None:
             self._check_fitted()
-        # Fast path (control loop): one float64 sample of the right length, few checks: the
-        # kernel itself rejects NaN and infinite lengths, the min() non-positive ones (a NaN
-        # min fails it too; either goes on to check_lengths, which names the fault). The
-        # check costs a tolist and a min (~0.1 us; reports/performance_lolimot.csv).
-        if (type(L) is np.ndarray and L.shape == (self._n_lengths,) and L.dtype == np.float64
-                and min(L.tolist()) > 0.0):
+        # Fast path (control loop): one float64 sample of the right length, few checks. The
+        # compiled query refuses NaN, infinite and non-positive lengths itself (one compare
+        # per length, built with positive=True); the numpy path tests min(L.tolist()) > 0
+        # (a NaN min fails it too) and leaves the message to check_lengths below.
+        if type(L) is np.ndarray and L.shape == (self._n_lengths,) and L.dtype == np.float64:
             if self._query is not None:
                 return self._query.one(L)
-            return fused.predict_values(self._transform.one(L))
+            if min(L.tolist()) > 0.0:
+                return fused.predict_values(self._transform.one(L))
         arr = self._lengths(np.asarray(L, dtype=float), "L")
         if self._query is not None:
             out = _kernel.batch(self._query, np.atleast_2d(arr), threads)
@@ -535,28 +535,38 @@ def error_stats(pred: ArrayLike, true: ArrayLike) -> list[dict[str, Any]]:
 
 
 def fast_path_costs(model: FKModel, samples: ArrayLike, repeats: int) -> dict[str, Any]:
-    """What the checks cost a one-sample :meth:`FKModel.predict` (the control loop's call),
-    median us over ``repeats`` calls on ``(k, n)`` ``samples``
+    """What the length check costs a one-sample :meth:`FKModel.predict` (the control loop's
+    call), median us over ``repeats`` calls on ``(k, n)`` ``samples``
     (:func:`cablefk.learn.baselines.time_single_queries`):
 
-    - ``kernel_only_us``: the compiled query alone (NaN on the numpy path), no checks;
-    - ``length_check_us``: the fast path's positivity test alone (``min(L.tolist()) > 0``
-      timed inline with :mod:`timeit`, median of 5 runs of ``repeats``);
-    - ``length_check_pct``: that test as a share of a whole ``predict`` (``predict_us``);
+    - ``kernel_only_us``: the compiled query built without the check (NaN on the numpy path);
+    - ``length_check_us``: what the check adds: the model's own (checking) compiled query
+      minus ``kernel_only_us``; on the numpy path the test ``min(L.tolist()) > 0`` timed
+      inline (:mod:`timeit`, median of 5 runs of ``repeats``);
+    - ``length_check_pct``: that cost as a share of a whole ``predict`` (goal <= 10 %);
     - ``predict_checked_us``: :meth:`FKModel.predict_checked` (prediction and
       :class:`Domain`), the CLI's call.
     """
     from cablefk.learn.baselines import time_single_queries
 
     predict_us = time_single_queries(model.predict, samples, repeats)
-    # The test as the fast path runs it, inline (timeit: no call around it), per sample.
-    S = np.asarray(samples, dtype=float)
-    x = S[0].copy()
-    timer = timeit.Timer("min(x.tolist()) > 0.0", globals={"x": x})
-    number = max(1, int(repeats))
-    check_us = float(np.median([timer.timeit(number) / number * 1e6 for _ in range(5)]))
-    kernel_us = (float("nan") if model._query is None
-                 else time_single_queries(model._query.one, samples, repeats))
+    if model._query is None:
+        kernel_us = float("nan")
+        x = np.asarray(samples, dtype=float)[0].copy()
+        timer = timeit.Timer("min(x.tolist()) > 0.0", globals={"x": x})
+        number = max(1, int(repeats))
+        check_us = float(np.median([timer.timeit(number) / number * 1e6 for _ in range(5)]))
+    else:
+        f, tr = model._fused, model._transform
+        bare = _kernel.build(f.centre, f.inv2, f.W, f.offsets,
+                             kind="lengths" if tr is None else tr.kind,
+                             tri=None if tr is None or tr.tri is None else tr.tri.packed(),
+                             n_in=model._n_lengths, name="L", positive=False)
+        # Interleaved, so that a change of machine load hits both alike.
+        pairs = [(time_single_queries(bare.one, samples, repeats),
+                  time_single_queries(model._query.one, samples, repeats)) for _ in range(3)]
+        kernel_us = float(np.median([p[0] for p in pairs]))
+        check_us = float(np.median([p[1] - p[0] for p in pairs]))
     checked_us = time_single_queries(model.predict_checked, samples, max(1, repeats // 100))
     return {"predict_us": predict_us, "kernel_only_us": kernel_us,
             "length_check_us": check_us, "length_check_pct": 100.0 * check_us / predict_us,

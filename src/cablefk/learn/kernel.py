@@ -41,7 +41,7 @@ MIN_ROWS_PER_THREAD = 5000
 
 def build(centre: FloatArray, inv2: FloatArray, W: FloatArray, offsets: NDArray[np.intc],
           kind: str = "lengths", tri: FloatArray | None = None, n_in: int | None = None,
-          name: str = "x") -> Any | None:
+          name: str = "x", positive: bool = False) -> Any | None:
     """The C kernel of fused LoLiMoT arrays behind a feature map, or None without C.
 
     Args:
@@ -52,6 +52,8 @@ def build(centre: FloatArray, inv2: FloatArray, W: FloatArray, offsets: NDArray[
         tri: ``Trilateration.packed()`` for the other kinds.
         n_in: inputs per sample (cable lengths); default: the feature count.
         name: the input's name in the kernel's error messages.
+        positive: refuse an input that is not > 0 (cable lengths: "cable lengths must be
+            positive (m)"), one compare per input inside the query.
     """
     if _fastfk is None:
         return None
@@ -63,7 +65,7 @@ def build(centre: FloatArray, inv2: FloatArray, W: FloatArray, offsets: NDArray[
     return _fastfk.Kernel(MODES[kind], n, packed, np.asarray(offsets).astype(np.intc),
                           np.ascontiguousarray(centre.T),
                           np.ascontiguousarray(-0.5 * inv2.T),
-                          np.ascontiguousarray(W.T), name)
+                          np.ascontiguousarray(W.T), name, bool(positive))
 
 
 def default_threads() -> int:
