@@ -34,7 +34,7 @@ def main(sm) -> None:
         estimator = (lambda lengths: model.solve(lengths).pose) if exact else model.predict
         result = track(robot, plant, setup.helix, setup.params, feedback="estimate",
                        estimator=estimator, length_box=None if exact else length_box,
-                       position_box=position_box)
+                       position_box=position_box, domain=model.extrapolated)
         result.to_parquet(path)
 
 

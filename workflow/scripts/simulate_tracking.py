@@ -36,7 +36,8 @@ def main(sm) -> None:
                        estimator=estimators[which],
                        length_box=length_box if feedback == "estimate" and which != "exact"
                        else None,
-                       position_box=position_box)
+                       position_box=position_box,
+                       domain=model.extrapolated if which == "exact" else None)
         result.to_parquet(path)
 
 
