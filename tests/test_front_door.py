@@ -94,3 +94,25 @@ def test_rule_log_says_a_users_fault_in_one_line(tmp_path, capsys):
     err = capsys.readouterr().err
     assert err.startswith("Error: robot, sweeps: far away (log: ") and "Traceback" not in err
     assert "Traceback" in (tmp_path / "logs" / "x.log").read_text()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("args, says", [
+    (["--config", "robot={mass: 5}"], "nested --config override"),
+    (["--configfile", "dup.yaml"], "dup.yaml:3: duplicate key 'mass'"),
+])
+def test_snakemake_itself_names_the_fault_without_a_traceback(folder, args, says):
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    from .conftest import REPO
+
+    snakemake = str(Path(sys.executable).with_name("snakemake"))
+    proc = subprocess.run([snakemake, "-s", str(REPO / "Snakefile"), "--directory", str(folder),
+                           "-n", "--quiet", "rules", *args], cwd=folder, capture_output=True,
+                          text=True, timeout=300)
+    said = proc.stdout + proc.stderr
+    assert proc.returncode != 0 and says in said, said[-2000:]
+    assert "Traceback" not in said and 'File "' not in said
+    assert "remove the quotes" not in said

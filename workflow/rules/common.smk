@@ -19,7 +19,7 @@ if workflow.is_main_process:
 
     try:
         check_config_files(workflow.configfiles)  # duplicate keys, empty files: name the file
-        check_config(config, overrides=workflow.config_settings.overwrite_config)
+        check_config(config, overrides=dict(workflow.config_settings.config))  # --config only
     except ConfigError as _exc:  # the message is the whole story: no traceback
         print(f"ConfigError: {_exc}", file=sys.stderr)
         sys.exit(1)
