@@ -12,7 +12,9 @@ Units: lengths in m; pose ``[x, y, z]`` in m and ``[alpha, beta, gamma]`` in rad
 from __future__ import annotations
 
 import functools
+import hashlib
 import json
+import timeit
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -24,6 +26,14 @@ from cablefk.data.dataset import POSE_COLUMNS
 from cablefk.files import write_json
 from cablefk.learn import features as _features
 from cablefk.learn import kernel as _kernel
+from cablefk.learn.domain import (
+    RESIDUAL_FLOOR,
+    RESIDUAL_MARGIN,
+    Domain,
+    _extrapolated,
+    _infeasible,
+    ik_residual,
+)
 from cablefk.learn.lolimot import FusedLoLiMoT, LoLiMoTRegressor
 from cablefk.learn.selection import StoppingRule, paper_rule_count, trim_to_budget
 from cablefk.model.robot import Robot, check_lengths
@@ -96,6 +106,8 @@ class FKModel:
         self._fused: FusedLoLiMoT | None = None
         self._query = None  # the compiled query (cablefk.learn.kernel), None on the numpy path
         self._n_lengths = None if robot is None else robot.n_cables
+        self.domain_threshold_: float | None = None  # m; set by calibrate_domain (fit does)
+        self.domain_calibration_: dict[str, Any] = {}
 
     def _set_models(self, models: list[LoLiMoTRegressor]) -> None:
         """Install the six fitted regressors and build their fused and compiled queries."""
@@ -108,7 +120,7 @@ class FKModel:
         self._query = _kernel.build(
             f.centre, f.inv2, f.W, f.offsets, kind="lengths" if tr is None else tr.kind,
             tri=None if tr is None or tr.tri is None else tr.tri.packed(),
-            n_in=self._n_lengths, name="L")
+            n_in=self._n_lengths, name="L", positive=True)
 
     def __getstate__(self) -> dict[str, Any]:
         state = dict(self.__dict__)
@@ -150,6 +162,11 @@ class FKModel:
         after every neuron (see :meth:`select_by_validation`); with ``rule`` too, each
         output grows only until the rule says its held-out RMSE stopped falling (at most
         ``n_neurons``; see :func:`select_by_rule`).
+
+        Raises:
+            ValueError: fewer samples than ``n_neurons x (inputs + 1)`` for some output (each
+                local linear model has ``inputs + 1`` parameters): such a fit would stop at a
+                neuron or two and pass for a result.
         """
         L = self._lengths(L, "L")
         if L.ndim != 2:
@@ -157,6 +174,13 @@ class FKModel:
         self._n_lengths = L.shape[1]
         poses = self._poses(poses, L.shape[0], "poses")
         F = self._transform(L)
+        per = F.shape[1] + 1  # parameters of one local linear model
+        if L.shape[0] < max(self.n_neurons) * per:
+            j = int(np.argmax(self.n_neurons))
+            raise ValueError(f"n_neurons: {self.n_neurons[j]} neurons of output {OUTPUTS[j]} "
+                             f"have {per} parameters each and need at least "
+                             f"{self.n_neurons[j] * per} training samples, got {L.shape[0]}; "
+                             "fit on more samples or ask for fewer neurons")
         Fv = pv = None
         if (L_val is None) != (poses_val is None):
             raise ValueError("L_val, poses_val: give both or neither")
@@ -172,7 +196,7 @@ class FKModel:
                     stop=None if rule is None else rule.done)
             models.append(reg)
         self._set_models(models)
-        return self
+        return self.calibrate_domain(L)
 
     def _check_fitted(self) -> None:
         if not self.models:
@@ -247,18 +271,85 @@ class FKModel:
         fused = self._fused
         if fused is None:
             self._check_fitted()
-        # Fast path (control loop): one float64 sample of the right length, few checks
-        # (the kernel itself rejects NaN and infinite lengths).
+        # Fast path (control loop): one float64 sample of the right length, few checks. The
+        # compiled query refuses NaN, infinite and non-positive lengths itself (one compare
+        # per length, built with positive=True); the numpy path tests min(L.tolist()) > 0
+        # (a NaN min fails it too) and leaves the message to check_lengths below.
         if type(L) is np.ndarray and L.shape == (self._n_lengths,) and L.dtype == np.float64:
             if self._query is not None:
                 return self._query.one(L)
-            return fused.predict_values(self._transform.one(L))
+            if min(L.tolist()) > 0.0:
+                return fused.predict_values(self._transform.one(L))
         arr = self._lengths(np.asarray(L, dtype=float), "L")
         if self._query is not None:
             out = _kernel.batch(self._query, np.atleast_2d(arr), threads)
         else:
             out = fused.predict(self._transform(np.atleast_2d(arr)))
         return out[0] if arr.ndim == 1 else out
+
+    def domain(self, L: ArrayLike, poses: ArrayLike | None = None) -> Domain:
+        """The :class:`Domain` flags of lengths ``(n,)`` or ``(m, n)`` (m).
+
+        ``poses``: the model's answers for ``L`` if already computed (else predicted here).
+        Costs a prediction, an IK and the ball test: ~0.1 ms for one query, use it per answer
+        shown to a person or logged, not inside a tight loop (batch it afterwards).
+        """
+        self._check_fitted()
+        arr = self._lengths(L, "L")
+        L2 = np.atleast_2d(arr)
+        P = self.predict(L2) if poses is None else np.atleast_2d(np.asarray(poses, float))
+        outside = _extrapolated(self, L2)
+        threshold = self.domain_threshold_
+        if self.robot is None:
+            infeasible = np.zeros(len(L2), dtype=bool)
+            resid = np.full(len(L2), np.nan)
+        else:
+            infeasible = _infeasible(self.robot, L2)
+            resid = ik_residual(self.robot, L2, P)
+        with np.errstate(invalid="ignore"):
+            far = (np.zeros(len(L2), dtype=bool) if threshold is None or self.robot is None
+                   else resid > threshold)
+        far |= ~np.all(np.isfinite(P), axis=1)  # no pose at all: as far as it gets
+        if arr.ndim == 1:
+            return Domain(bool(outside[0]), bool(infeasible[0]), float(resid[0]),
+                          bool(far[0]), threshold, self.robot is not None)
+        return Domain(outside, infeasible, resid, far, threshold, self.robot is not None)
+
+    def predict_checked(self, L: ArrayLike) -> tuple[FloatArray, Domain]:
+        """:meth:`predict` with its :class:`Domain`: ``(pose(s), domain)``.
+
+        The pose is the raw learned answer whatever the flags say; read
+        ``domain.extrapolated`` (and ``domain.reasons()``) before trusting it.
+        """
+        arr = self._lengths(L, "L")
+        try:
+            pose = self.predict(arr)
+        except ValueError:
+            # Finite lengths whose features overflow (1e200 m): no number to give, but a
+            # flagged answer, not a message blaming NaN lengths.
+            pose = np.full(arr.shape[:-1] + (6,), np.nan)
+        return pose, self.domain(arr, pose)
+
+    def extrapolated(self, L: ArrayLike) -> Any:
+        """``domain(L).extrapolated``: bool, or ``(m,)`` bools for ``(m, n)`` lengths."""
+        return self.domain(L).extrapolated
+
+    def calibrate_domain(self, L: ArrayLike) -> FKModel:
+        """Set the ``far`` threshold from training lengths ``(m, n)``: :data:`RESIDUAL_MARGIN`
+        times the largest :func:`ik_residual` of the model's own answers on them (at least
+        :data:`RESIDUAL_FLOOR`). Needs the
+        robot (without one the model has no threshold). Returns self."""
+        self._check_fitted()
+        if self.robot is None:
+            self.domain_threshold_ = None
+            return self
+        L2 = np.atleast_2d(self._lengths(L, "L"))
+        resid = ik_residual(self.robot, L2, self.predict(L2))
+        worst = float(np.nanmax(resid)) if np.any(np.isfinite(resid)) else float("nan")
+        self.domain_threshold_ = (None if not np.isfinite(worst)
+                                  else max(RESIDUAL_MARGIN * worst, RESIDUAL_FLOOR))
+        self.domain_calibration_ = {"n_samples": int(len(L2)), "ik_residual_max_m": worst}
+        return self
 
     def solve(self, L: ArrayLike, threads: int | None = None, certify: Any = False) -> Any:
         """Exact FK: :meth:`predict` refined to the lowest equilibrium of eq. 5.
@@ -274,14 +365,20 @@ class FKModel:
 
     # ----------------------------------------------------------------- storage
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready dict: feature set, robot (if needed), and the six regressors."""
+        """JSON-ready dict: feature set, robot (if needed), the six regressors, the domain's
+        calibration and ``sha256``, the :func:`model_digest` of all the rest (checked by
+        :meth:`load`)."""
         self._check_fitted()
-        return {"format": FORMAT, "label": self.label, "outputs": list(OUTPUTS),
+        data = {"format": FORMAT, "label": self.label, "outputs": list(OUTPUTS),
                 "units": list(UNITS), "features": self.features,
                 "n_lengths": int(self._n_lengths),
                 "robot": None if self.robot is None else self.robot.to_config(),
                 "regressor_params": self.regressor_params,
-                "models": [m.to_dict() for m in self.models]}
+                "models": [m.to_dict() for m in self.models],
+                "domain": {"ik_residual_threshold_m": self.domain_threshold_,
+                           **self.domain_calibration_}}
+        data[DIGEST_KEY] = model_digest(data)
+        return data
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any], source: str = "data") -> FKModel:
@@ -307,6 +404,16 @@ class FKModel:
             raise ValueError(f"{source}: malformed model parts 'features', 'n_lengths' or "
                              f"'regressor_params' ({exc}); write the model again with "
                              "FKModel.save") from None
+        dom = data.get("domain") or {}
+        thr = dom.get("ik_residual_threshold_m") if isinstance(dom, Mapping) else "?"
+        if thr is not None and not (isinstance(thr, int | float) and not isinstance(thr, bool)
+                                    and np.isfinite(thr) and thr >= 0):
+            raise ValueError(f"{source}: malformed part 'domain': ik_residual_threshold_m "
+                             f"{thr!r} is not a non-negative number (m); write the model again "
+                             "with FKModel.save")
+        model.domain_threshold_ = None if thr is None else float(thr)
+        model.domain_calibration_ = {k: v for k, v in dom.items()
+                                     if k != "ik_residual_threshold_m"}
         return model
 
     def save(self, path: str | Path) -> None:
@@ -323,11 +430,41 @@ class FKModel:
             data = json.loads(path.read_text())
         except UnicodeDecodeError:
             raise ValueError(f"{path}: not an FK model file (not a text file)") from None
+        except RecursionError:
+            raise ValueError(f"{path}: not an FK model file (JSON nested too deeply to read; "
+                             "a model file is a few levels deep)") from None
         except json.JSONDecodeError as exc:
+            what = ("data follows the model's JSON (something was appended)"
+                    if exc.msg == "Extra data" else "the file is truncated or not an FK model")
             raise ValueError(f"{path}: not valid JSON ({exc.msg} at line {exc.lineno} column "
-                             f"{exc.colno}): the file is truncated or not an FK model; write it "
-                             "again (FKModel.save, or rerun the rule that made it)") from None
-        return cls.from_dict(data, source=str(path))
+                             f"{exc.colno}): {what}; write it again (FKModel.save, or rerun the "
+                             "rule that made it)") from None
+        model = cls.from_dict(data, source=str(path))
+        # After the structural checks, which name what an edit broke; this catches the rest.
+        stored = data.get(DIGEST_KEY)
+        if not isinstance(stored, str):
+            raise ValueError(f"{path}: the FK model file has no content digest ({DIGEST_KEY!r}; "
+                             "written by an older cablefk or edited); write the model again "
+                             "with FKModel.save, or rerun the rule that made it")
+        actual = model_digest(data)
+        if actual != stored:
+            raise ValueError(f"{path}: the FK model file changed after it was written (content "
+                             f"digest {actual[:12]} != {stored[:12]} stored in it: a flipped "
+                             "bit or an edit); write the model again with FKModel.save, or "
+                             "rerun the rule that made it")
+        return model
+
+
+#: Key of a model file's content digest (:func:`model_digest`).
+DIGEST_KEY = "sha256"
+
+
+def model_digest(data: Mapping[str, Any]) -> str:
+    """SHA-256 (hex) of a model dict without its :data:`DIGEST_KEY`: compact JSON, keys
+    sorted, so a file parsed back gives the digest it was written with."""
+    body = {k: v for k, v in data.items() if k != DIGEST_KEY}
+    return hashlib.sha256(json.dumps(body, sort_keys=True, separators=(",", ":"))
+                          .encode()).hexdigest()
 
 
 #: Keys every model file holds besides ``format`` (``label`` is optional).
@@ -398,6 +535,45 @@ def error_stats(pred: ArrayLike, true: ArrayLike) -> list[dict[str, Any]]:
         rows.append({"output": name, "mae": float(e.mean()), "rmse": float(np.sqrt(np.mean(e**2))),
                      "max": float(e.max()), "p99": float(np.percentile(e, 99)), "unit": unit})
     return rows
+
+
+def fast_path_costs(model: FKModel, samples: ArrayLike, repeats: int) -> dict[str, Any]:
+    """What the length check costs a one-sample :meth:`FKModel.predict` (the control loop's
+    call), median us over ``repeats`` calls on ``(k, n)`` ``samples``
+    (:func:`cablefk.learn.baselines.time_single_queries`):
+
+    - ``kernel_only_us``: the compiled query built without the check (NaN on the numpy path);
+    - ``length_check_us``: what the check adds: the model's own (checking) compiled query
+      minus ``kernel_only_us``; on the numpy path the test ``min(L.tolist()) > 0`` timed
+      inline (:mod:`timeit`, median of 5 runs of ``repeats``);
+    - ``length_check_pct``: that cost as a share of a whole ``predict`` (goal <= 10 %);
+    - ``predict_checked_us``: :meth:`FKModel.predict_checked` (prediction and
+      :class:`Domain`), the CLI's call.
+    """
+    from cablefk.learn.baselines import time_single_queries
+
+    predict_us = time_single_queries(model.predict, samples, repeats)
+    if model._query is None:
+        kernel_us = float("nan")
+        x = np.asarray(samples, dtype=float)[0].copy()
+        timer = timeit.Timer("min(x.tolist()) > 0.0", globals={"x": x})
+        number = max(1, int(repeats))
+        check_us = float(np.median([timer.timeit(number) / number * 1e6 for _ in range(5)]))
+    else:
+        f, tr = model._fused, model._transform
+        bare = _kernel.build(f.centre, f.inv2, f.W, f.offsets,
+                             kind="lengths" if tr is None else tr.kind,
+                             tri=None if tr is None or tr.tri is None else tr.tri.packed(),
+                             n_in=model._n_lengths, name="L", positive=False)
+        # Interleaved, so that a change of machine load hits both alike.
+        pairs = [(time_single_queries(bare.one, samples, repeats),
+                  time_single_queries(model._query.one, samples, repeats)) for _ in range(3)]
+        kernel_us = float(np.median([p[0] for p in pairs]))
+        check_us = float(np.median([p[1] - p[0] for p in pairs]))
+    checked_us = time_single_queries(model.predict_checked, samples, max(1, repeats // 100))
+    return {"predict_us": predict_us, "kernel_only_us": kernel_us,
+            "length_check_us": check_us, "length_check_pct": 100.0 * check_us / predict_us,
+            "predict_checked_us": checked_us}
 
 
 # ------------------------------------------------------------------------- training
@@ -538,4 +714,11 @@ def train_models(L: ArrayLike, poses: ArrayLike, robot: Robot, settings: Mapping
         for name in ("validation", "improved")}
     out["controller"] = min(pos_rmse, key=lambda k: (pos_rmse[k], k))
     out["position_val_rmse"] = pos_rmse
+    # The ``far`` threshold of every returned model from the lengths it was trained on (the
+    # whole split; with the off-manifold samples for the augmented ones): select() and
+    # combine() copies start uncalibrated.
+    L_aug = None if extra is None else np.vstack([L, np.asarray(extra[0], dtype=float)])
+    for name, value in out.items():
+        if isinstance(value, FKModel):
+            value.calibrate_domain(L_aug if name.startswith("augmented") else L)
     return out
