@@ -59,3 +59,22 @@ def test_shell_figures_draw_one_shell_and_the_intersection():
     shell_figures.draw_intersection_slice(ax, robot, lengths, points, 40, 16)
     assert "inside all 4 shells" in ax.get_title()
     plots.close(fig)
+
+
+def test_tick_helpers_label_mm_sparse_3d_and_log_axes():
+    assert plots.mm_ticks()(0.025, 0) == "25" and plots.mm_ticks()(-0.06, 0) == "\u221260"
+    fig = plots.plt.figure()
+    ax = fig.add_subplot(projection="3d")
+    ax.set(xlim=(0, 1), ylim=(0, 1), zlim=(0, 1))
+    plots.sparse_3d_ticks(ax, 3)
+    assert all(len(ticks) <= 5 for ticks in (ax.get_xticks(), ax.get_yticks(), ax.get_zticks()))
+    plots.close(fig)
+    fig, ax = plots.figure()
+    ax.loglog([1, 2], [0.15, 3.0])
+    plots.log_ticks(ax.yaxis)
+    ax.set_ylim(0.15, 3.0)  # about a decade: one power of ten, labelled "10^0" alone by default
+    fig.canvas.draw()
+    labels = [t.get_text() for t in ax.get_yticklabels()
+              if 0.15 <= t.get_position()[1] <= 3.0]
+    assert labels == ["0.2", "0.5", "1", "2"]
+    plots.close(fig)

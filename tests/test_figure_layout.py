@@ -85,14 +85,30 @@ def test_3d_tick_labels_are_checked():
     assert any("x tick labels" in p for p in found)
 
 
-#: Figures whose faults the paper-scale run showed and that are not fixed yet (issue 25 left
-#: them open): each must still have a fault, so that this list shrinks as they are fixed.
-#: fig01/fig08: anchor labels placed outside the canvas, 3-D ticks together; fig03/fig04: 3-D
-#: tick labels together, fig04's legend on its slice; fig09: legends over the error curves;
-#: ext_fk_exact: legend over the error curves; ext_learning_curves: title wider than the canvas.
-KNOWN_FAULTS = {"fig01_kinematic_model", "fig03_ee_size", "fig04_cable_shell",
-                "fig08_robot_structure", "fig09_train_errors", "fig10_test_errors",
-                "ext_fk_exact", "ext_learning_curves"}
+def test_a_legend_over_an_axis_label_is_found(figure):
+    fig, ax = figure
+    ax.legend(loc="upper left", bbox_to_anchor=(0.3, -0.02))  # below the axes, on "x (m)"
+    assert any("legend ['quartic'] covers text 'x (m)'" in p for p in layout.problems(fig))
+
+
+def test_3d_texts_are_measured_where_they_are_drawn():
+    fig = plt.figure(figsize=(3, 3))
+    ax = fig.add_subplot(projection="3d")
+    ax.plot([0, 10], [0, 10], [0, 10])
+    ax.text(10, 10, 10, "inside")  # its data position, read as 2-D pixels, is off the canvas
+    ax.text(30, 30, 30, "outside")  # beyond the axes limits: projected off the canvas
+    ax.set(xlim=(0, 10), ylim=(0, 10), zlim=(0, 10))
+    found = layout.problems(fig)
+    plt.close(fig)
+    assert not any("'inside'" in p for p in found)
+    assert any("'outside' leaves the canvas" in p for p in found)
+
+
+#: Figures whose faults the paper-scale run showed and that are not fixed yet: none. (fig01
+#: and fig08's anchor labels were 3-D texts measured at their unprojected position, a fault of
+#: the check; the others are fixed in their drawing.) A figure listed here is exempt from
+#: test_every_figure_of_the_smoke_run_passes.
+KNOWN_FAULTS: set[str] = set()
 
 
 @pytest.mark.slow

@@ -1,19 +1,23 @@
 """Layout faults of a drawn matplotlib figure, read from matplotlib's own layout.
 
 A reviewer's checks, made mechanical: every text stays inside the canvas, no two tick labels
-of one axis overlap, and no legend sits over the data. :func:`problems` returns one line per
+of one axis overlap, and no legend sits over the data or over another text (an axis label, a
+tick label, a title). :func:`problems` returns one line per
 fault (empty: the figure passes). :func:`cablefk.files.save_figure` records them for every
 figure it saves when the environment variable ``CABLEFK_FIGURE_LAYOUT`` (:data:`ENV`) names a
 folder (``<folder>/<figure stem>.json``); the smoke run of the test suite sets it and
 ``tests/test_figure_layout.py`` fails on any fault.
 
-Only matplotlib is imported here (the bottom of the package, below :mod:`cablefk.files`).
+Only matplotlib and numpy are imported here (the bottom of the package, below :mod:`cablefk.files`).
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterator
 from typing import Any
+
+import numpy as np
 
 #: Pixels by which a text may cross the canvas edge or two tick labels may touch
 #: (antialiasing and glyph side bearings).
@@ -113,6 +117,23 @@ def _covers(bbox, kind: str, path) -> bool:
     return bool(path.intersects_bbox(bbox, filled=kind in ("patch", "area")))
 
 
+def _extent(text, renderer):
+    """Window extent of ``text`` as drawn. A 3-D text (``Text3D``) keeps its data position
+    between draws and is placed at its projection only while it draws, so its extent is
+    measured the way its ``draw`` places it."""
+    from matplotlib import cbook
+    from mpl_toolkits.mplot3d import art3d, proj3d
+
+    if not isinstance(text, art3d.Text3D):
+        return text.get_window_extent(renderer)
+    pos = np.array([text._x, text._y, text._z], dtype=float)
+    ends = np.asarray([pos, pos + text._dir_vec])
+    xs, ys, _ = proj3d.proj_transform(ends[:, 0], ends[:, 1], ends[:, 2], text.axes.get_proj())
+    angle = math.degrees(math.atan2(ys[1] - ys[0], xs[1] - xs[0]))
+    with cbook._setattr_cm(text, _x=xs[0], _y=ys[0], _rotation=art3d._norm_text_angle(angle)):
+        return text.get_window_extent(renderer)
+
+
 def problems(fig) -> list[str]:
     """One line per layout fault of ``fig`` (drawn here at its own dpi)."""
     from matplotlib.transforms import Bbox
@@ -123,8 +144,9 @@ def problems(fig) -> list[str]:
     renderer = fig.canvas.get_renderer()
     canvas = fig.bbox
     out = []
-    for text in texts(fig, ticks):
-        box = text.get_window_extent(renderer)
+    shown = list(texts(fig, ticks))
+    for text in shown:
+        box = _extent(text, renderer)
         if (box.x0 < canvas.x0 - SLACK_PX or box.y0 < canvas.y0 - SLACK_PX
                 or box.x1 > canvas.x1 + SLACK_PX or box.y1 > canvas.y1 + SLACK_PX):
             out.append(f"text {text.get_text()!r} leaves the canvas "
@@ -145,6 +167,13 @@ def problems(fig) -> list[str]:
                            f"({len(pairs)} overlapping pair(s))")
     for legend, axes in _legends(fig):
         whole = legend.get_window_extent(renderer)
+        own = {id(t) for t in legend.get_texts()} | {id(legend.get_title())}
+        under = [t.get_text() for t in shown
+                 if id(t) not in own and whole.overlaps(_extent(t, renderer).padded(-SLACK_PX))]
+        if under:
+            labels = [t.get_text() for t in legend.get_texts()][:2]
+            out.append(f"legend {labels} covers text {under[0]!r} "
+                       f"({len(under)} text(s))")
         for ax in axes:
             # Data is clipped to its axes: only the part of the legend inside them can cover it.
             box = Bbox.intersection(whole, ax.bbox)

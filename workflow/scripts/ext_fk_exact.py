@@ -23,23 +23,26 @@ def main(sm) -> None:
     for k, name in enumerate(domains):
         part = cases[cases["domain"] == name]
         solved = part["status"].isin(["exact", "neutral"])
-        for shift, column, colour, rows in ((-0.17, "learned_position_mm", "0.55", part),
-                                            (0.17, "exact_position_mm", "C0", part[solved])):
+        # The exact answers' median in blue: their box is flat at the 1 um floor.
+        for shift, column, colour, median, rows in (
+                (-0.17, "learned_position_mm", "0.55", "k", part),
+                (0.17, "exact_position_mm", "C0", "C0", part[solved])):
             step = STEP_MM[column]
             values = np.maximum(np.round(rows[column].to_numpy(dtype=float) / step) * step,
                                 FLOOR_MM)
             if values.size:
                 ax.boxplot(values, positions=[k + shift], widths=0.28, showfliers=True,
                            patch_artist=True, boxprops={"facecolor": colour, "alpha": 0.6},
-                           medianprops={"color": "k"}, flierprops={"markersize": 2})
+                           medianprops={"color": median, "lw": 2.5, "zorder": 3},
+                           flierprops={"markersize": 2})
     ax.set_yscale("log")
     ax.set_xticks(range(len(domains)), domains, rotation=15)
     ax.set_ylabel("position error vs eq. 5 multi-start (mm)")
-    ax.axhline(1e-3, color="C3", lw=0.8, ls="--",
+    ax.axhline(1e-3, color="C3", lw=0.8, ls="--", zorder=4,
                label="1 um (errors below, at the reference's noise, drawn at it)")
     ax.plot([], [], "s", color="0.55", label="learned estimate (FKModel.predict)")
-    ax.plot([], [], "s", color="C0", label="exact FK (FKModel.solve)")
-    ax.legend(loc="upper left", fontsize=7)
+    ax.plot([], [], "s", color="C0", label="exact FK (FKModel.solve), its median in blue")
+    ax.legend(loc="lower center", bbox_to_anchor=(0.5, 1.0), ncol=2, fontsize=7)  # off the boxes
     plots.finish(fig, sm.output[0], "Ours: learned vs exact FK per domain (not a paper figure)")
 
 

@@ -22,6 +22,7 @@ def main(sm) -> None:
         ax.set_ylabel("y (m)")
         ax.set_zlabel("z (m)")
         ax.view_init(elev=22, azim=-55)
+        plots.sparse_3d_ticks(ax)
         ax.legend(fontsize=7)
         ax.set_title(f"{'large' if row == 0 else 'small'} EE, {d * 1e3:.0f} mm", fontsize=9)
         ax2 = fig.add_subplot(2, 2, 2 * row + 2)

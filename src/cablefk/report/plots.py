@@ -131,6 +131,20 @@ def draw_robot_3d(ax, robot, pose, *, label_points: bool = True, color: str = "C
     ax.scatter(*np.asarray(pose)[:3], color="C3", s=14, label="centre of mass")
 
 
+def mm_ticks():
+    """A tick formatter that shows a length in m as mm (for an axis in m labelled "(mm)")."""
+    from matplotlib.ticker import FuncFormatter
+
+    return FuncFormatter(lambda value, _pos: f"{1e3 * value:.4g}".replace("-", "\u2212"))
+
+
+def sparse_3d_ticks(ax, n: int = 4) -> None:
+    """At most ``n`` + 1 ticks on each axis of a 3-D ``ax``: a 3-D axis drawn short
+    (foreshortened) runs matplotlib's default of about 9 tick labels together."""
+    for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
+        axis.set_major_locator(plt.MaxNLocator(n))
+
+
 def set_equal_3d(ax, points) -> None:
     """Equal scale on the three axes of a 3-D plot that shows all ``points`` (k, 3)."""
     import numpy as np
@@ -160,19 +174,26 @@ def output_error_figure(errors, split: str, outputs, display, colours=("0.55", "
     import numpy as np
 
     fig, axes = figure(int(np.ceil(len(outputs) / 2)), 2, figsize=(10, 7), sharex=True)
+    # Each panel's MAEs are in its title and the colours in one figure legend at the top: the
+    # samples fill every panel, so a legend inside one covers data.
+    maes: dict[str, list[str]] = {o: [] for o in outputs}
     for (name, err), colour in zip(errors.items(), colours, strict=False):
         idx = np.arange(len(err))
         for j, (o, ax) in enumerate(zip(outputs, axes.T.ravel(), strict=False)):
             unit, k = display[o]
             e = err[:, j] * k
             ax.plot(idx, e, ".", ms=1, color=colour, rasterized=True,
-                    label=f"{name}: MAE {np.abs(e).mean():.3g} {unit}")
+                    label=name if j == 0 else None)
             ax.set(ylabel=f"{o} error ({unit})")
-            ax.legend(loc="upper right", fontsize=7, markerscale=8)
+            maes[o].append(f"{name} {np.abs(e).mean():.3g} {unit}")
+    for o, ax in zip(outputs, axes.T.ravel(), strict=False):
+        ax.set_title(f"{o}: MAE " + ", ".join(maes[o]), fontsize=8)
     for ax in axes[-1]:
         ax.set_xlabel(f"{split} sample")
     fig.suptitle(f"FK model error on the {split} samples (predicted - settled)", fontsize=9)
-    fig.tight_layout()
+    fig.legend(loc="upper center", bbox_to_anchor=(0.5, 0.965), ncol=len(errors), fontsize=8,
+               markerscale=8)
+    fig.tight_layout(rect=(0, 0, 1, 0.95))
     return fig
 
 
@@ -188,7 +209,7 @@ def learning_curve_figure(table):
             ``output``, ``test_mae``, ``unit``).
     """
     units = list(dict.fromkeys(table["unit"]))
-    fig, axes = figure(1, len(units), figsize=(4 * len(units), 3.6))
+    fig, axes = figure(1, len(units), figsize=(max(4.5 * len(units), 5.0), 4.0))
     axes = np.atleast_1d(axes)
     outputs = list(dict.fromkeys(table["output"]))
     colour = {o: f"C{i}" for i, o in enumerate(outputs)}
@@ -202,13 +223,25 @@ def learning_curve_figure(table):
         ax.legend(fontsize=7)
         ax.set_xticks(sizes, labels=[f"{s / 1000:g}k" for s in sizes])  # after loglog
         ax.minorticks_off()
-    fig.suptitle("Learning curves (ours): dashed paper recipe (raw lengths, paper's counts), "
-                 "solid improved inputs with the stopping rule", fontsize=9)
+        log_ticks(ax.yaxis)
+    # Short lines: with one unit (one panel) the figure is narrow.
+    fig.suptitle("Learning curves (ours)\ndashed: paper recipe (raw lengths, paper's counts)\n"
+                 "solid: improved inputs with the stopping rule", fontsize=9)
     fig.tight_layout()
     return fig
 
 
 _CURVE_STYLES = {"paper": "--", "improved": "-"}
+
+
+def log_ticks(axis) -> None:
+    """Label a log axis at 1, 2 and 5 times each power of ten, in plain numbers: an axis
+    spanning less than a decade otherwise shows one labelled tick or none."""
+    from matplotlib.ticker import LogLocator, NullLocator
+
+    axis.set_major_locator(LogLocator(subs=(1.0, 2.0, 5.0)))
+    axis.set_major_formatter(plt.FuncFormatter(lambda value, _pos: f"{value:g}"))
+    axis.set_minor_locator(NullLocator())
 
 
 def learning_cost_figure(table, growth):

@@ -30,6 +30,7 @@ def draw_shell_3d(ax, anchor, inner, outer, com) -> None:
     ax.set_zlabel("z (m)")
     plots.set_equal_3d(ax, np.vstack([anchor + outer * np.array([[1, 1, 0], [-1, -1, -1.0]])]))
     ax.view_init(elev=18, azim=-60)
+    plots.sparse_3d_ticks(ax)
     ax.legend(loc="upper left", fontsize=7)
 
 
@@ -68,7 +69,8 @@ def draw_shell_slice(ax, anchor, inner, outer, arm, length, zoom: bool) -> None:
         ax.plot(*a2, "ks", ms=4, label="anchor $A_i$")
         ax.set_aspect("equal")
         ax.set_title("vertical slice through the anchor", fontsize=8)
-        ax.legend(loc="upper right", fontsize=6)
+        # Below the axes: inside, the legend covers the shell (the slice fills the panel).
+        ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.22), ncol=2, fontsize=6)
 
 
 #: Fig. 5's markers of the four lowest points (:func:`cablefk.physics.statics.lowest_points`).
