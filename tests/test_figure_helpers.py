@@ -78,3 +78,21 @@ def test_tick_helpers_label_mm_sparse_3d_and_log_axes():
               if 0.15 <= t.get_position()[1] <= 3.0]
     assert labels == ["0.2", "0.5", "1", "2"]
     plots.close(fig)
+
+
+def test_a_view_projects_world_points_and_crops_to_them():
+    from types import SimpleNamespace
+
+    camera = SimpleNamespace(pos=(0, 0, 1), forward=(0, 0, -1), up=(0, 1, 0), frustum_near=1.0,
+                             frustum_bottom=-1.0, frustum_top=1.0, frustum_center=0.0,
+                             frustum_width=0.0)
+    view = mujoco_view.View(np.zeros((100, 200, 3), np.uint8), camera)
+    assert np.allclose(view.pixels([[0, 0, 0], [1, 0.5, 0]]), [[100, 50], [150, 25]])
+    image, corner = view.crop([[0, 0, 0], [1, 0.5, 0]], margin=0.0)
+    assert corner == (100, 25) and image.shape[:2] == (26, 51)
+    robot = paper_robot()
+    model = sim.build_model(robot, sim.SimParams())
+    data = mujoco_view.data_at_pose(model, robot, np.array([0.01, -0.02, 0.08, 0, 0, 0]))
+    rendered = mujoco_view.render_view(model, data, data.xpos[1], 0.5, size=(60, 80))
+    if rendered is not None:  # a render looks at the image centre
+        assert np.allclose(rendered.pixels([data.xpos[1]]), [[40, 30]], atol=0.5)

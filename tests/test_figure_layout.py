@@ -91,6 +91,16 @@ def test_a_legend_over_an_axis_label_is_found(figure):
     assert any("legend ['quartic'] covers text 'x (m)'" in p for p in layout.problems(fig))
 
 
+def test_the_ticks_of_an_axes_turned_off_are_not_checked():
+    fig, ax = plt.subplots(figsize=(3, 2))
+    ax.imshow(np.zeros((10, 10)))
+    ax.set_axis_off()
+    fig.subplots_adjust(0, 0, 1, 1)  # the (undrawn) tick labels would be off the canvas
+    found = layout.problems(fig)
+    plt.close(fig)
+    assert found == []
+
+
 def test_3d_texts_are_measured_where_they_are_drawn():
     fig = plt.figure(figsize=(3, 3))
     ax = fig.add_subplot(projection="3d")

@@ -35,6 +35,9 @@ def _axes_texts(ax) -> Iterator[Any]:
 
 
 def _axes_axes(ax) -> list[Any]:
+    """The drawn axes (x, y and z) of ``ax``: none after ``ax.set_axis_off()`` (an image)."""
+    if not getattr(ax, "_axis3don", ax.axison):  # a 3-D axes keeps its own flag
+        return []
     return [a for a in (ax.xaxis, ax.yaxis, getattr(ax, "zaxis", None)) if a is not None]
 
 

@@ -25,19 +25,29 @@ def main(sm) -> None:
     model = mujoco.MjModel.from_xml_path(str(sm.input.model))
     model.tendon_range[:, 1] = lengths
     data = mujoco_view.data_at_pose(model, robot, rest.pose)
-    pts = np.vstack([robot.anchors, data.xpos[1]])
+    ee = data.xpos[1]
+    pts = np.vstack([robot.anchors, ee])
     extent = float(np.ptp(pts, axis=0).max())
     ee_size = 2 * float(np.abs(robot.attachments).max()) or extent / 20
-    whole = mujoco_view.render(model, data, (pts.max(0) + pts.min(0)) / 2, 1.7 * extent)
-    zoom = (mujoco_view.render(model, data, data.xpos[1], 12 * ee_size)
+    whole = mujoco_view.render_view(model, data, (pts.max(0) + pts.min(0)) / 2, 1.7 * extent)
+    zoom = (mujoco_view.render_view(model, data, ee, 8 * ee_size)
             if whole is not None else None)
     how = ("MuJoCo offscreen render (EGL)" if whole is not None
            else "3-D drawing of the compiled MJCF geometry (no OpenGL on this machine)")
     if whole is not None:
-        fig, axes = plots.figure(1, 2, figsize=(9, 4.2), gridspec_kw={"width_ratios": [3, 2]})
-        for ax, image, label in ((axes[0], whole, "whole robot"),
-                                 (axes[1], zoom, "EE close-up: attachment sites (red)")):
+        # Each render cropped to the robot (or the EE), with a bar of known length along x
+        # centred under the EE (perspective: the bar's length holds at its own depth).
+        fig, axes = plots.figure(1, 2, figsize=(10, 4.8), gridspec_kw={"width_ratios": [3, 2]})
+        for ax, view, bar, keep, label in (
+                (axes[0], whole, 0.1, pts, "whole robot: anchor sites (blue), cables (black)"),
+                (axes[1], zoom, 0.01, ee + 1.5 * ee_size * np.array(
+                    [[1, 0, 0], [-1, 0, 0], [0, 0, 1], [0, 0, -1]]),
+                 "EE close-up: attachment sites (red)")):
+            below = max(0.3 * bar, 0.75 * ee_size)  # clear of the EE
+            ends = ee + bar * np.array([[-0.5, 0, 0], [0.5, 0, 0]]) - [0, 0, below]
+            image, corner = view.crop(np.vstack([keep, ends]))
             ax.imshow(image)
+            mujoco_view.scale_bar(ax, view, *ends, f"{1e3 * bar:g} mm along x", corner)
             ax.set_axis_off()
             ax.set_title(label, fontsize=8)
     else:
@@ -48,6 +58,7 @@ def main(sm) -> None:
                  f"free body 'ee' ({robot.mass:g} kg), {robot.n_cables} limited spatial tendons "
                  f"[0, L_i]; at rest with {taut} taut, COM {np.round(rest.pose[:3], 4).tolist()} m",
                  fontsize=8)
+    fig.tight_layout()
     files.save_figure(fig, sm.output[0])
     plots.close(fig)
 

@@ -8,7 +8,7 @@ model's own geometry with :func:`draw_model` instead. Units SI: m.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any
+from typing import Any, NamedTuple
 
 import mujoco
 import numpy as np
@@ -29,9 +29,48 @@ def data_at_pose(model: mujoco.MjModel, robot: Robot, pose: FloatArray) -> mujoc
     return data
 
 
-def render(model: mujoco.MjModel, data: mujoco.MjData, lookat: Sequence[float], distance: float,
-           size: tuple[int, int] = (900, 1200)) -> NDArray[np.uint8] | None:
-    """RGB image ``(h, w, 3)`` of an offscreen render, or None if there is no usable OpenGL."""
+class View(NamedTuple):
+    """An offscreen render and the camera it was rendered with (:func:`render_view`).
+
+    Attributes:
+        image: RGB image ``(h, w, 3)``.
+        camera: the scene's (averaged) OpenGL camera: position, axes and frustum, m.
+    """
+
+    image: NDArray[np.uint8]
+    camera: Any
+
+    def pixels(self, points: Sequence[Sequence[float]]) -> FloatArray:
+        """Image position ``(k, 2)`` (column, row; row 0 at the top) of world ``points``
+        ``(k, 3)``, m: the perspective projection the render used."""
+        cam, (h, w) = self.camera, self.image.shape[:2]
+        forward, up = np.asarray(cam.forward), np.asarray(cam.up)
+        rel = np.atleast_2d(np.asarray(points, dtype=float)) - np.asarray(cam.pos)
+        depth = rel @ forward
+        x = cam.frustum_near * (rel @ np.cross(forward, up)) / depth
+        y = cam.frustum_near * (rel @ up) / depth
+        height = cam.frustum_top - cam.frustum_bottom
+        half = 0.5 * (cam.frustum_width or w / h * height)
+        col = (x - (cam.frustum_center - half)) / (2 * half) * w
+        row = (1 - (y - cam.frustum_bottom) / height) * h
+        return np.c_[col, row]
+
+    def crop(self, points: Sequence[Sequence[float]], margin: float = 0.08):
+        """The part of the image that shows ``points`` ``(k, 3)`` (m), widened by ``margin``
+        of its size on each side; returns ``(image, (column, row) of its top-left corner)``."""
+        px = self.pixels(points)
+        lo, hi = px.min(axis=0), px.max(axis=0)
+        pad = margin * (hi - lo).max()
+        h, w = self.image.shape[:2]
+        c0, r0 = (max(int(v), 0) for v in lo - pad)
+        c1, r1 = min(int(hi[0] + pad) + 1, w), min(int(hi[1] + pad) + 1, h)
+        return self.image[r0:r1, c0:c1], (c0, r0)
+
+
+def render_view(model: mujoco.MjModel, data: mujoco.MjData, lookat: Sequence[float],
+                distance: float, size: tuple[int, int] = (900, 1200)) -> View | None:
+    """An offscreen render ``size`` (h, w) px seen from ``distance`` (m) at ``lookat``, or None
+    if there is no usable OpenGL."""
     try:
         with mujoco.Renderer(model, *size) as renderer:
             cam = mujoco.MjvCamera()
@@ -40,9 +79,27 @@ def render(model: mujoco.MjModel, data: mujoco.MjData, lookat: Sequence[float], 
             cam.azimuth, cam.elevation = 125.0, -20.0
             renderer.update_scene(data, camera=cam)
             image = renderer.render()
+            glcam = mujoco.mjv_averageCamera(renderer.scene.camera[0], renderer.scene.camera[1])
     except Exception:  # no EGL/OSMesa context on this machine: fall back to the drawing
         return None
-    return image if image.std() > 0 else None
+    return View(image, glcam) if image.std() > 0 else None
+
+
+def render(model: mujoco.MjModel, data: mujoco.MjData, lookat: Sequence[float], distance: float,
+           size: tuple[int, int] = (900, 1200)) -> NDArray[np.uint8] | None:
+    """RGB image ``(h, w, 3)`` of an offscreen render, or None if there is no usable OpenGL."""
+    view = render_view(model, data, lookat, distance, size)
+    return None if view is None else view.image
+
+
+def scale_bar(ax: Any, view: View, start: Sequence[float], end: Sequence[float], label: str,
+              corner: tuple[int, int] = (0, 0)) -> None:
+    """Draw the world segment ``start``-``end`` (m) on ``ax``, which shows ``view``'s image
+    from pixel ``corner`` (column, row; :meth:`View.crop`), as a bar labelled ``label``."""
+    (x0, y0), (x1, y1) = view.pixels([start, end]) - np.asarray(corner, dtype=float)
+    ax.plot([x0, x1], [y0, y1], color="k", lw=3, solid_capstyle="butt")
+    ax.annotate(label, ((x0 + x1) / 2, max(y0, y1)), xytext=(0, -4), textcoords="offset points",
+                ha="center", va="top", fontsize=8)
 
 
 def draw_model(ax: Any, model: mujoco.MjModel, data: mujoco.MjData) -> None:
