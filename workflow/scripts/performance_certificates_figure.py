@@ -14,7 +14,8 @@ def main(sm) -> None:
     solved = table[table["status"].isin(["certified", "tied"])]
     fig, axes = plots.figure(1, 3, figsize=(11, 3.6))
     gap_nm = np.maximum(solved["gap_m"].to_numpy(float) * 1e9, 1e-3)
-    axes[0].hist(np.log10(gap_nm), bins=40, color="C0")
+    counts, *_ = axes[0].hist(np.log10(gap_nm), bins=40, color="C0")
+    axes[0].set_ylim(0, 1.3 * max(counts.max(), 1))  # headroom: the legend above the bars
     axes[0].set_xlabel("log10 certificate gap (nm; 1e-3 nm floor)")
     axes[0].set_ylabel("samples")
     tol_nm = float(sm.params.tol_m) * 1e9
