@@ -29,6 +29,7 @@ def draw_shell_3d(ax, anchor, inner, outer, com) -> None:
     ax.set_ylabel("y (m)")
     ax.set_zlabel("z (m)")
     plots.set_equal_3d(ax, np.vstack([anchor + outer * np.array([[1, 1, 0], [-1, -1, -1.0]])]))
+    ax.set_box_aspect((1, 1, 1), zoom=0.88)  # its z label clear of the next panel's y label
     ax.view_init(elev=18, azim=-60)
     plots.sparse_3d_ticks(ax)
     ax.legend(loc="upper left", fontsize=7)
@@ -63,6 +64,7 @@ def draw_shell_slice(ax, anchor, inner, outer, arm, length, zoom: bool) -> None:
         bottom = a2 + length * np.array([0.0, -1.0])
         ax.set_xlim(bottom[0] - 0.12 * length, bottom[0] + 0.12 * length)
         ax.set_ylim(bottom[1] - 2.5 * arm, bottom[1] + 2.5 * arm)
+        ax.xaxis.set_major_locator(plots.plt.MaxNLocator(5))  # the labels stay apart
         ax.set_title("zoom on the bottom: cable (grey) to $B_i$, EE (red) to the COM",
                      fontsize=8)
     else:
