@@ -7,15 +7,15 @@ from cablefk.model.robot import Robot, rotation
 from cablefk.report import plots
 
 
-def arrow(ax, start, vec, color, label=None, lw=1.2):
+def arrow(ax, start, vec, color, label=None, lw=1.2, at=0.55):
+    """An arrow from ``start`` along ``vec`` (m), labelled at the fraction ``at`` of it."""
     ax.quiver(*start, *vec, color=color, lw=lw, arrow_length_ratio=0.12)
     if label:
-        ax.text(*(np.asarray(start) + 0.55 * np.asarray(vec)), label, color=color, fontsize=8)
+        ax.text(*(np.asarray(start) + at * np.asarray(vec)), label, color=color, fontsize=8)
 
 
 def draw(ax, robot, pose, scale, zoomed):
-    """Draw frames and vectors; ``zoomed`` shows the EE-level vectors large. Returns the
-    arrow tips (k, 3), m, for the view limits."""
+    """Frames and vectors (``zoomed``: the EE-level ones, large); returns the arrow tips, m."""
     c, rot = pose[:3], rotation(pose[3:])
     attach = robot.attachment_points(pose)
     tips = [c + rot[:, k] * scale * (2.0 if zoomed else 0.5) for k in range(3)]
@@ -30,7 +30,7 @@ def draw(ax, robot, pose, scale, zoomed):
         alpha = 1.0 if i == 0 else 0.35
         s = (a - b) / np.linalg.norm(a - b)
         if zoomed:
-            arrow(ax, c, b - c, "C2", f"$b_{i + 1}$", lw=1.5)
+            arrow(ax, c, b - c, "C2", f"$b_{i + 1}$", lw=1.5, at=1.35)  # beyond B_i, clear
             arrow(ax, b, s * scale * 2, "C1", f"$s_{i + 1}$", lw=1.5)
             tips.append(b + s * scale * 2)
             continue
