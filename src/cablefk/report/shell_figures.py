@@ -29,7 +29,9 @@ def draw_shell_3d(ax, anchor, inner, outer, com) -> None:
     ax.set_ylabel("y (m)")
     ax.set_zlabel("z (m)")
     plots.set_equal_3d(ax, np.vstack([anchor + outer * np.array([[1, 1, 0], [-1, -1, -1.0]])]))
+    ax.set_box_aspect((1, 1, 1), zoom=0.88)  # its z label clear of the next panel's y label
     ax.view_init(elev=18, azim=-60)
+    plots.sparse_3d_ticks(ax)
     ax.legend(loc="upper left", fontsize=7)
 
 
@@ -62,13 +64,15 @@ def draw_shell_slice(ax, anchor, inner, outer, arm, length, zoom: bool) -> None:
         bottom = a2 + length * np.array([0.0, -1.0])
         ax.set_xlim(bottom[0] - 0.12 * length, bottom[0] + 0.12 * length)
         ax.set_ylim(bottom[1] - 2.5 * arm, bottom[1] + 2.5 * arm)
+        ax.xaxis.set_major_locator(plots.plt.MaxNLocator(5))  # the labels stay apart
         ax.set_title("zoom on the bottom: cable (grey) to $B_i$, EE (red) to the COM",
                      fontsize=8)
     else:
         ax.plot(*a2, "ks", ms=4, label="anchor $A_i$")
         ax.set_aspect("equal")
         ax.set_title("vertical slice through the anchor", fontsize=8)
-        ax.legend(loc="upper right", fontsize=6)
+        # Below the axes: inside, the legend covers the shell (the slice fills the panel).
+        ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.22), ncol=2, fontsize=6)
 
 
 #: Fig. 5's markers of the four lowest points (:func:`cablefk.physics.statics.lowest_points`).
