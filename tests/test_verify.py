@@ -484,3 +484,41 @@ def test_cli_defaults_to_the_current_folder_and_needs_a_spec(tmp_path, monkeypat
     assert "all 1 compared files reproduced" in capsys.readouterr().out
     with pytest.raises(SystemExit):
         verify.main(["--against", str(tmp_path / "ref")])
+
+
+def test_tolerance_parse_reads_exact_and_either_bound_and_refuses_the_rest():
+    parse = verify.Tolerance.parse
+    assert parse("exact", "w") == verify.Tolerance(exact=True)
+    assert parse({"rtol": 0.1, "atol": 0.2}, "w") == verify.Tolerance(rtol=0.1, atol=0.2)
+    assert parse({"rtol": 0.1}, "w") == verify.Tolerance(rtol=0.1, atol=0.0)
+    assert parse({"atol": 0.2}, "w") == verify.Tolerance(rtol=0.0, atol=0.2)
+    assert parse({}, "w") == verify.Tolerance()
+    assert not parse({"rtol": 0.1}, "w").exact
+    for bad in ({"rtol": -0.1}, {"atol": -1.0}, {"rtol": -1.0, "atol": -1.0}):
+        with pytest.raises(ValueError, match=r"^files\.x: rtol and atol must be >= 0$"):
+            parse(bad, "files.x")
+    for bad in ({"rel": 1}, "loose", 0.1, None):
+        with pytest.raises(ValueError, match=r"^units\.mm: expected 'exact' or \{rtol: r"):
+            parse(bad, "units.mm")
+
+
+def test_compare_file_by_kind(spec):
+    timing = verify.compare_file("reports/performance_x.csv", b"a\n1\n", b"a\n2\n", spec)
+    assert (timing.name, timing.status, timing.differences) == ("reports/performance_x.csv",
+                                                                 "timing", ())
+    bad = verify.compare_file("reports/t.csv", b"", b"a,b\n1,2\n", spec)
+    assert bad.status == "differs" and bad.name == "reports/t.csv"
+    (d,) = bad.differences
+    assert (d.row, d.column, d.committed, d.tolerance) == ("-", "-", "a table", "a CSV table")
+    assert d.ours.startswith("unreadable (")
+    yaml_diff = verify.compare_file("reports/x.yaml", b"a: 1\n", b"a: 2\n", spec)
+    assert yaml_diff.differences == (verify.Difference("line 1", "-", "a: 1", "a: 2", "exact"),)
+    broken = verify.compare_file("reports/x.txt", b"ok \xff\n", b"ok\n", spec)
+    assert broken.differences[0].ours == "ok \ufffd"
+    fig = verify.compare_file("figures/f.png", b"1", b"2", spec)
+    (d,) = fig.differences
+    assert (fig.status, d.row, d.column, d.tolerance) == ("differs", "-", "sha256", "exact")
+    name = next(iter(spec.sensitive))
+    sens = verify.compare_file(name, b"1", b"2", spec)
+    assert (sens.name, sens.status, len(sens.differences)) == (name, "sensitive", 1)
+    assert not sens.failed
