@@ -159,3 +159,44 @@ def test_an_empty_or_unsolved_study_gives_nan_not_an_error():
                 "basin_share_lowest_pct", "shell_lowest_gap_median_mm",
                 "largest_rest_distance_mm", "largest_rest_com_distance_mm"):
         assert np.isnan(value[key]), key
+
+
+def test_a_study_row_reports_the_multistart_it_ran_field_by_field():
+    """Every field of ``study_length_set``'s row against the eq. 5 multi-start it runs (same
+    seed stream, same parameters) and the outer balls' lowest point; the workspace angle
+    (0.9 rad) keeps the lower minimum (angles up to 0.76 rad) and not the higher (1.06)."""
+    from .test_workspace import _FixedSettler
+
+    robot = uneven_robot()
+    params = statics.StaticsParams(start_angle=np.pi)
+    settings = uniqueness.UniquenessSettings(starts=24, releases=2, workspace_angle=0.9)
+    start_seed, _ = np.random.SeedSequence(3).spawn(2)
+    eq = statics.lowest_equilibrium(robot, LENGTHS, starts=24,
+                                    seed=np.random.default_rng(start_seed), params=params)
+    assert eq.n_local_minima == 2
+    row = uniqueness.study_length_set(robot, LENGTHS, np.random.SeedSequence(3), settings,
+                                      params, settler=_FixedSettler(eq.minima[0]))
+    bound = statics.outer_ball_lowest_point(robot, LENGTHS, tensions=False)
+    expected = {
+        "status": eq.status, "n_converged": eq.n_converged, "n_local_minima": 2,
+        "unique_lowest": True,
+        **dict(zip(["x", "y", "z", "alpha", "beta", "gamma"], eq.pose, strict=True)),
+        "n_minima_in_workspace": 1, "lowest_in_workspace": True, "n_taut": 4,
+        "height_gap_m": eq.minima[1, 2] - eq.minima[0, 2],
+        "basin_share_lowest": eq.minima_counts[0] / eq.n_converged,
+        "lowest_position_unique": True, "n_tied_lowest": 1, "wrench_residual_n": eq.residual,
+        "shell_lowest_gap_m": eq.pose[2] - bound.position[2],
+        "shell_lowest_distance_m": float(np.linalg.norm(eq.pose[:3] - bound.position)),
+        "n_releases": 2, "n_release_converged": 2, "n_release_at_lowest": 2,
+        "n_release_at_lowest_position": 2, "n_release_at_other_minimum": 0,
+        "n_release_near_match_tol": 0, "release_max_distance_m": 0.0,
+        "release_max_com_distance_m": 0.0}
+    assert set(row) == set(expected)
+    for key, value in expected.items():
+        assert row[key] == pytest.approx(value, abs=1e-12), key
+    assert row["shell_lowest_gap_m"] > 0
+    wide = uniqueness.study_length_set(
+        robot, LENGTHS, np.random.SeedSequence(3),
+        uniqueness.UniquenessSettings(starts=24, releases=0, workspace_angle=1.2), params, None)
+    assert (wide["n_minima_in_workspace"], wide["lowest_in_workspace"]) == (2, True)
+    assert wide["n_releases"] == 0
