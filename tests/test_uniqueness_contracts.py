@@ -200,3 +200,29 @@ def test_a_study_row_reports_the_multistart_it_ran_field_by_field():
         uniqueness.UniquenessSettings(starts=24, releases=0, workspace_angle=1.2), params, None)
     assert (wide["n_minima_in_workspace"], wide["lowest_in_workspace"]) == (2, True)
     assert wide["n_releases"] == 0
+
+
+def test_max_step_reaches_the_boundary_of_the_balls_and_no_further():
+    rng = np.random.default_rng(5)
+    centres = rng.normal(size=(4, 3)) * 0.05
+    radii = np.full(4, 0.3)
+    for _ in range(20):
+        d = rng.normal(size=3)
+        d /= np.linalg.norm(d)
+        t = uniqueness._max_step(centres, radii, np.zeros(3), d)
+        gap = np.linalg.norm(t * d - centres, axis=1) - radii
+        assert t > 0 and gap.max() == pytest.approx(0.0, abs=1e-12)
+        assert np.all(np.linalg.norm(0.999 * t * d - centres, axis=1) < radii)
+
+
+def test_random_poses_inside_keep_every_cable_within_its_length():
+    robot = uneven_robot()
+    poses = uniqueness.random_poses_inside(robot, LENGTHS, 12, np.random.default_rng(2), 0.5)
+    assert poses.shape == (12, 6)
+    assert np.all(np.abs(poses[:, 3:]) <= 0.5)
+    assert np.all(robot.ik(poses) <= LENGTHS + 1e-7)
+    # spread between the lowest point and the boundary: not all at the lowest point
+    assert np.ptp(poses[:, 2]) > 1e-3
+    with pytest.raises(ValueError, match=r"^lengths: only 0 of 2 random orientations"):
+        uniqueness.random_poses_inside(robot, np.full(4, 0.01), 2, np.random.default_rng(0),
+                                       0.5, max_tries=2)
