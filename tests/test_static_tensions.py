@@ -68,3 +68,25 @@ def test_a_set_that_holds_the_pose_balances_the_weight():
     u /= np.linalg.norm(u, axis=1, keepdims=True)
     np.testing.assert_allclose(T @ u, [0, 0, robot.weight], atol=1e-9 * robot.weight)
     assert np.all(T > 0)
+
+
+def test_a_batch_with_slack_rows_and_several_patterns_balances_every_holdable_row():
+    """Rows of different taut patterns in one call (an all-slack row first in sort order):
+    each row that its pattern can hold balances the weight; the all-slack row carries 0."""
+    robot = ROBOTS["paper"]()
+    pose = np.array([0.01, -0.02, 0.1, 0, 0, 0])
+    c, R = pose[:3], rotation(pose[3:])
+    taut = np.array([[False] * 4, [True] * 4, [True] * 4, [False] * 4])
+    pos = np.array([c, c, c + [0.001, 0, 0], c])
+    T = statics.static_tensions(robot, pos, np.repeat(R[None], 4, axis=0), taut)
+    assert np.all(T[[0, 3]] == 0)
+    for j in (1, 2):
+        u = robot.anchors - (pos[j] + robot.attachments @ R.T)
+        u /= np.linalg.norm(u, axis=1, keepdims=True)
+        np.testing.assert_allclose(T[j] @ u, [0, 0, robot.weight], atol=1e-6 * robot.weight)
+    # two rows of one pattern that both need the non-negative fit (cable 0 alone, COM aside)
+    a = robot.anchors[0]
+    side = np.array([a + [0.3, 0.3, -0.05], a + [-0.3, 0.3, -0.05]])
+    one = np.array([[True, True, False, False]] * 2)
+    T = statics.static_tensions(robot, side, np.repeat(np.eye(3)[None], 2, axis=0), one)
+    assert np.all(T >= 0) and np.all(T[:, 2:] == 0)

@@ -522,3 +522,17 @@ def test_compare_file_by_kind(spec):
     sens = verify.compare_file(name, b"1", b"2", spec)
     assert (sens.name, sens.status, len(sens.differences)) == (name, "sensitive", 1)
     assert not sens.failed
+
+
+def test_every_missing_or_extra_row_and_column_is_listed_with_its_reason(spec):
+    committed = table(case=["a", "b", "c", "d"], v=[1.0, 2.0, 3.0, 4.0], w=[0.0] * 4)
+    ours = table(case=["a", "b", "e", "f"], v=[1.0, 2.0, 5.0, 6.0], x=[0.0] * 4)
+    D = verify.Difference
+    got = diffs(ours, committed, _keyed_spec(spec), "reports/k.csv")
+    assert sorted(got, key=str) == sorted([
+        D("-", "w", "absent", "present", "column must exist"),
+        D("-", "x", "present", "absent", "no extra columns"),
+        D("c", "-", "absent", "present", "row must exist"),
+        D("d", "-", "absent", "present", "row must exist"),
+        D("e", "-", "present", "absent", "no extra rows"),
+        D("f", "-", "present", "absent", "no extra rows")], key=str)
