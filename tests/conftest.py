@@ -84,28 +84,82 @@ def smoke_layout_dir(workdir: Path) -> Path:
     return workdir.with_name(workdir.name + "_layout")
 
 
-@pytest.fixture(scope="session")
-def smoke_run(tmp_path_factory) -> Path:
-    """One local run of the smoke pipeline, shared by every test that reads it (session
-    scope, defined here so that test modules share it); the repository's outputs must stay
-    untouched. Every figure's layout faults go to :func:`smoke_layout_dir`."""
-    from .test_pipeline import run_pipeline, tree_digest
+# ---------------------------------------------------------------- the smoke pipeline runs
+# Four runs of the smoke pipeline, each in its own working directory: the shared local run,
+# the cluster-executor rerun (the determinism check), the 1e-12 perturbation rerun and the
+# 3-cable run. They do not depend on one another until their tests compare them, so they
+# start together, in threads (each waits on its snakemake process), as soon as collection
+# knows which of them the selected tests need; the unit tests run meanwhile. On 2 cores one
+# run alone leaves a core idle much of the time (job start-up, chains of the DAG, the
+# timing rules' two threads). Their timings are therefore contended; no test compares one.
+_RUNS: dict[str, object] = {}
+_POOL = None
 
-    before = {d: tree_digest(REPO / d) for d in ("figures", "reports")}
-    workdir = tmp_path_factory.mktemp("smoke_local")
+
+def _smoke_runners() -> dict:
+    """fixture name -> function(workdir) that builds that run (tests/test_pipeline.py)."""
+    from . import test_pipeline as tp
+
+    return {"smoke_run": tp.local_run, "smoke_cluster_run": tp.cluster_run_after_interrupt,
+            "smoke_perturbed_run": tp.perturbed_run, "smoke_3cable_run": tp.three_cable_run}
+
+
+def _start_run(name: str, factory) -> object:
+    """The future of the run ``name``, started at the first call."""
+    global _POOL
+    if name not in _RUNS:
+        from concurrent.futures import ThreadPoolExecutor
+
+        if _POOL is None:
+            _POOL = ThreadPoolExecutor(max_workers=len(_smoke_runners()),
+                                       thread_name_prefix="smoke")
+        workdir = factory.mktemp(name)
+        _RUNS[name] = _POOL.submit(_smoke_runners()[name], workdir)
+    return _RUNS[name]
+
+
+def pytest_collection_finish(session):
+    """Start every smoke run that a selected test needs (none under ``-m "not slow"``)."""
+    factory = getattr(session.config, "_tmp_path_factory", None)
+    if factory is None or session.config.option.collectonly:
+        return
+    needed = {f for item in session.items for f in getattr(item, "fixturenames", ())}
+    if "smoke_layout" in needed:
+        needed.add("smoke_run")
+    for name in sorted(set(_smoke_runners()) & needed):
+        _start_run(name, factory)
+
+
+def pytest_sessionfinish(session):
+    if _POOL is not None:
+        _POOL.shutdown(wait=True, cancel_futures=True)
+
+
+def _smoke_result(name: str, tmp_path_factory) -> Path:
     started = time.perf_counter()
-    saved = os.environ.get("CABLEFK_FIGURE_LAYOUT")
-    os.environ["CABLEFK_FIGURE_LAYOUT"] = str(smoke_layout_dir(workdir))
-    try:
-        run_pipeline(workdir)
-    finally:
-        if saved is None:
-            os.environ.pop("CABLEFK_FIGURE_LAYOUT")
-        else:
-            os.environ["CABLEFK_FIGURE_LAYOUT"] = saved
-    print(f"smoke pipeline wall time: {time.perf_counter() - started:.1f} s")
-    assert {d: tree_digest(REPO / d) for d in ("figures", "reports")} == before
+    workdir = _start_run(name, tmp_path_factory).result()
+    print(f"{name}: waited {time.perf_counter() - started:.1f} s")
     return workdir
+
+
+def _smoke_fixture(name: str, doc: str):
+    """A session fixture: the working directory of the smoke run ``name``, once it is built."""
+    def fixture(tmp_path_factory) -> Path:
+        return _smoke_result(name, tmp_path_factory)
+
+    fixture.__doc__ = doc
+    return pytest.fixture(scope="session", name=name)(fixture)
+
+
+smoke_run = _smoke_fixture("smoke_run", """One local run of the smoke pipeline, shared by every
+    test that reads it; the repository's outputs must stay untouched. Every figure's layout
+    faults go to :func:`smoke_layout_dir`.""")
+smoke_cluster_run = _smoke_fixture("smoke_cluster_run", """The smoke pipeline under the
+    cluster-generic executor, killed part-way and resumed.""")
+smoke_perturbed_run = _smoke_fixture("smoke_perturbed_run", """The smoke pipeline's tables
+    with one anchor coordinate moved by 1e-12 m.""")
+smoke_3cable_run = _smoke_fixture("smoke_3cable_run", """Every target of the smoke pipeline
+    on a 3-cable robot, built once.""")
 
 
 @pytest.fixture(scope="session")

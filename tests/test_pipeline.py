@@ -38,17 +38,25 @@ SPEC = verify.load_spec(REPO / "workflow" / "data" / "tolerances.yaml")
 SMOKE_REFERENCE = REPO / "tests" / "data" / "smoke_reference"
 
 
-def snakemake_cmd(workdir: Path, *extra: str, configs: tuple[Path, ...] = (SMOKE,)) -> list[str]:
-    return [SNAKEMAKE, "-s", str(REPO / "Snakefile"), "--directory", str(workdir),
+def snakemake_cmd(workdir: Path, *extra: str, configs: tuple[Path, ...] = (SMOKE,),
+                  targets: tuple[str, ...] = ()) -> list[str]:
+    """The smoke run's snakemake command (``targets`` first: ``--quiet`` takes a list)."""
+    return [SNAKEMAKE, *targets, "-s", str(REPO / "Snakefile"), "--directory", str(workdir),
             "--configfile", *map(str, configs), "--cores", "2", "--rerun-incomplete",
             "--quiet", "rules", *extra]
 
 
-def run_pipeline(workdir: Path, *extra: str, timeout: float = 600,
-                 configs: tuple[Path, ...] = (SMOKE,)) -> None:
+def run_pipeline(workdir: Path, *extra: str, timeout: float = 1800,
+                 configs: tuple[Path, ...] = (SMOKE,), env: dict | None = None,
+                 targets: tuple[str, ...] = ()) -> None:
+    """Build the smoke pipeline in ``workdir`` (``extra``: more snakemake arguments;
+    ``targets``: what to build, every target by default; ``env``: more environment variables
+    for snakemake and its jobs). The timeout allows for the four smoke runs of `make test`
+    sharing 2 cores (tests/conftest.py)."""
     workdir.mkdir(parents=True, exist_ok=True)
-    proc = subprocess.run(snakemake_cmd(workdir, *extra, configs=configs), cwd=workdir,
-                          capture_output=True, text=True, timeout=timeout)
+    proc = subprocess.run(snakemake_cmd(workdir, *extra, configs=configs, targets=targets),
+                          cwd=workdir, capture_output=True, text=True, timeout=timeout,
+                          env=None if env is None else {**os.environ, **env})
     assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-5000:]
 
 
@@ -119,15 +127,69 @@ def test_every_job_ran_with_the_kernel_pins(smoke_run):
     assert record["machine"]["kernel_pins"] == pin(dict(os.environ))
 
 
-@pytest.mark.slow
-def test_smoke_pipeline_on_a_3_cable_robot_builds_every_target(tmp_path):
-    """Every rule on a robot that is not the paper's (built once: no determinism rerun)."""
-    configs = (SMOKE, SMOKE_3CABLE)
-    workdir = tmp_path / "smoke_3cable"
+# --------------------------------------------------------------- the runs (tests/conftest.py)
+def local_run(workdir: Path) -> Path:
+    """The shared local smoke run (fixture ``smoke_run``); every figure's layout faults go to
+    ``smoke_layout_dir(workdir)``, and the repository's figures/ and reports/ stay as they
+    were."""
+    from .conftest import smoke_layout_dir
+
+    before = {d: tree_digest(REPO / d) for d in ("figures", "reports")}
     started = time.perf_counter()
-    run_pipeline(workdir, configs=configs)
-    print(f"3-cable smoke pipeline wall time: {time.perf_counter() - started:.1f} s")
-    targets = expected_targets(workdir, configs)
+    run_pipeline(workdir, env={"CABLEFK_FIGURE_LAYOUT": str(smoke_layout_dir(workdir))})
+    print(f"smoke pipeline wall time: {time.perf_counter() - started:.1f} s")
+    assert {d: tree_digest(REPO / d) for d in ("figures", "reports")} == before
+    return workdir
+
+
+#: The cluster-generic executor, each job a process of its own started from its job script
+#: (``bash`` stands in for the batch system's submit command), as on a cluster.
+CLUSTER = ("--executor", "cluster-generic", "--cluster-generic-submit-cmd", "bash",
+           "--jobs", "2")
+
+
+def cluster_run_after_interrupt(workdir: Path) -> Path:
+    """Start the smoke pipeline under :data:`CLUSTER`, kill it once a first result is written,
+    and resume it (fixture ``smoke_cluster_run``)."""
+    workdir.mkdir(parents=True, exist_ok=True)
+    proc = subprocess.Popen(snakemake_cmd(workdir, *CLUSTER), cwd=workdir,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True)
+    deadline = time.monotonic() + 300
+    while time.monotonic() < deadline and proc.poll() is None:
+        if any(p.suffix != ".tsv" for p in (workdir / "results").rglob("*") if p.is_file()):
+            break
+        time.sleep(0.2)
+    interrupted = proc.poll() is None
+    if interrupted:
+        os.killpg(proc.pid, signal.SIGTERM)
+        proc.wait(timeout=60)
+    (workdir / ".interrupted").write_text(str(interrupted))
+    shutil.rmtree(workdir / ".snakemake" / "locks", ignore_errors=True)
+    run_pipeline(workdir, *CLUSTER)
+    return workdir
+
+
+@pytest.mark.slow
+def test_cluster_executor_after_interrupt_gives_the_same_bytes(smoke_run, smoke_cluster_run):
+    """The determinism check: a second run of the smoke config, under the cluster executor,
+    killed part-way and resumed, gives the local run's datasets, models and tables, byte for
+    byte (timings aside)."""
+    assert (smoke_cluster_run / ".interrupted").read_text() == "True"
+    assert_same_outputs(smoke_run, smoke_cluster_run)
+
+
+def three_cable_run(workdir: Path) -> Path:
+    """Every target on a 3-cable robot (fixture ``smoke_3cable_run``)."""
+    run_pipeline(workdir, configs=(SMOKE, SMOKE_3CABLE))
+    return workdir
+
+
+@pytest.mark.slow
+def test_smoke_pipeline_on_a_3_cable_robot_builds_every_target(smoke_3cable_run):
+    """Every rule on a robot that is not the paper's (built once: no determinism rerun)."""
+    workdir = smoke_3cable_run
+    targets = expected_targets(workdir, (SMOKE, SMOKE_3CABLE))
     assert "reports/table01_geometry.csv" in targets
     for target in targets:
         path = workdir / target
@@ -136,34 +198,6 @@ def test_smoke_pipeline_on_a_3_cable_robot_builds_every_target(tmp_path):
     assert table1["parameter"].tolist()[:4] == ["a1", "a2", "a3", "b1"]
     data = pd.read_parquet(workdir / "results" / "dataset.parquet")
     assert {"l3"} <= set(data.columns) and "l4" not in data.columns and data["converged"].any()
-
-
-@pytest.mark.slow
-def test_cluster_executor_after_interrupt_gives_the_same_bytes(smoke_run, tmp_path):
-    """Kill a cluster-generic run part-way, resume it, and compare with the local run.
-
-    Each job runs as its own process from its job script (``bash`` stands in for the batch
-    system's submit command), as on a cluster; the interrupted run must resume to outputs
-    equal to the uninterrupted local run's.
-    """
-    workdir = tmp_path / "smoke_cluster"
-    workdir.mkdir()
-    extra = ("--executor", "cluster-generic", "--cluster-generic-submit-cmd", "bash",
-             "--jobs", "2")
-    proc = subprocess.Popen(snakemake_cmd(workdir, *extra), cwd=workdir,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                            start_new_session=True)
-    deadline = time.monotonic() + 120
-    while time.monotonic() < deadline and proc.poll() is None:
-        if any(p.suffix != ".tsv" for p in (workdir / "results").rglob("*") if p.is_file()):
-            break
-        time.sleep(0.2)
-    if proc.poll() is None:
-        os.killpg(proc.pid, signal.SIGTERM)
-        proc.wait(timeout=60)
-    shutil.rmtree(workdir / ".snakemake" / "locks", ignore_errors=True)
-    run_pipeline(workdir, *extra)
-    assert_same_outputs(smoke_run, workdir)
 
 
 def planned_rules(workdir: Path, override: Path) -> set[str]:
@@ -229,19 +263,33 @@ BYTE_STABLE_UNDER_NOISE = [
     "figures/ext_learning_curves.png"]
 
 
-@pytest.mark.slow
-def test_a_1e12_perturbation_reproduces_and_changes_no_count(smoke_run, tmp_path):
-    """One anchor coordinate moved by 1e-12 m, far below any physical tolerance: every table
-    passes the comparison with the unperturbed run and no count changes."""
+def perturbed_run(workdir: Path) -> Path:
+    """The smoke config with one anchor coordinate moved by 1e-12 m (fixture
+    ``smoke_perturbed_run``). Only what its test reads is built: every table of reports/
+    that is not a timing (so no performance_* rule, no provenance) and the figures of
+    :data:`BYTE_STABLE_UNDER_NOISE`; the other figures' rules are left out."""
     config = yaml.safe_load((REPO / "config.yaml").read_text())
     smoke = yaml.safe_load(SMOKE.read_text())
     anchors = (smoke.get("robot") or {}).get("anchors", config["robot"]["anchors"])
     anchors = [list(map(float, a)) for a in anchors]
     anchors[0][0] += 1e-12
-    override = tmp_path / "perturbed.yaml"
+    workdir.mkdir(parents=True, exist_ok=True)
+    override = workdir.with_name(workdir.name + "_perturbed.yaml")
     override.write_text(yaml.safe_dump({"robot": {"anchors": anchors}}))
-    workdir = tmp_path / "smoke_perturbed"
-    run_pipeline(workdir, "--configfile", str(SMOKE), str(override))
+    configs = (SMOKE, override)
+    targets = [t for t in expected_targets(workdir, configs)
+               if t.startswith("reports/") and not SPEC.is_timing_file(t)]
+    targets += [t for t in BYTE_STABLE_UNDER_NOISE if t.startswith("figures/")]
+    assert "reports/comparison.csv" in targets
+    run_pipeline(workdir, configs=configs, targets=tuple(targets))
+    return workdir
+
+
+@pytest.mark.slow
+def test_a_1e12_perturbation_reproduces_and_changes_no_count(smoke_run, smoke_perturbed_run):
+    """One anchor coordinate moved by 1e-12 m, far below any physical tolerance: every table
+    passes the comparison with the unperturbed run and no count changes."""
+    workdir = smoke_perturbed_run
     # assumptions.md echoes the config this run used, perturbed anchor included, on purpose.
     results = [r for r in verify_tables(workdir, smoke_run) if r.name != "reports/assumptions.md"]
     assert not any(r.failed for r in results), verify.report(results)

@@ -6,7 +6,6 @@ reports/performance_baselines.csv (timings live only in performance_* tables).
 
 import json
 
-import numpy as np
 import pandas as pd
 
 from cablefk import streams
@@ -15,7 +14,7 @@ from cablefk.files import rule_log, write_table
 from cablefk.learn import baselines as bl
 from cablefk.learn.fk import OUTPUTS, FKModel, validation_split
 from cablefk.model.robot import Robot
-from cablefk.physics.statics import StaticsParams, lowest_equilibrium
+from cablefk.physics.statics import StaticsParams
 from cablefk.report import lolimot_tables as tables
 
 LOLIMOT = ("paper", "validation", "improved")
@@ -41,17 +40,16 @@ def main(sm) -> None:
     cmd = bl.commanded_pose(sub[["commanded_x", "commanded_y", "commanded_z"]].to_numpy())
     add("no statics (commanded IK pose)", lambda X: cmd, "what ignoring gravity and tilt costs",
         0.0, true=sub[list(OUTPUTS)].to_numpy(), query_us=0.0)
-    fit_s = json.loads(open(sm.input.timing).read())["fit_seconds"]
-    fit_s["improved"] = sum(v for k, v in fit_s.items() if k.startswith("improved_k"))
+    fit_s = tables.lolimot_fit_seconds(json.loads(open(sm.input.timing).read()))
     selection = json.loads(open(sm.input.summary).read())["selection"]
     for name in LOLIMOT:
         model = FKModel.load(getattr(sm.input, name))
-        add(f"LoLiMoT {name}", model.predict, "neurons " + ", ".join(
-            f"{o} {n}" for o, n in model.neurons.items()), float(fit_s[name]))
+        add(f"LoLiMoT {name}", model.predict, tables.neuron_note(model.neurons),
+            float(fit_s[name]))
     rule = FKModel.load(sm.input.improved_full).select(
         [selection["improved"][o]["rule"] for o in OUTPUTS], label="improved_rule")
-    add("LoLiMoT improved, rule counts (no query budget)", rule.predict, "neurons " + ", ".join(
-        f"{o} {n}" for o, n in rule.neurons.items()), float(fit_s["improved"]))
+    add("LoLiMoT improved, rule counts (no query budget)", rule.predict,
+        tables.neuron_note(rule.neurons), float(fit_s["improved"]))
 
     mlp, info = bl.fit_mlp(L[fit], P[fit], L[val], P[val], cfg["mlp_hidden"], cfg["mlp_alpha"],
                            cfg["mlp_max_iter"], seed)
@@ -64,15 +62,11 @@ def main(sm) -> None:
         reps=max(1, repeats // 10))
 
     # Eq. 5 multi-start on a test subset: the exact reference (no training).
-    pick = np.sort(rng.choice(len(Lt), size=min(cfg["eq5_samples"], len(Lt)), replace=False))
     params = StaticsParams.from_config(sm.params.statics)
-    res = [lowest_equilibrium(Robot.from_config(sm.params.robot), Lt[i],
-                              seed=int(rng.integers(2**31)), params=params) for i in pick]
-    ok = np.array([np.all(np.isfinite(r.pose)) for r in res])
-    pred = np.array([r.pose for r in res])
-    add(f"eq. 5 multi-start SLSQP ({params.starts} starts)", lambda X: pred[ok],
-        f"{ok.sum()} of {len(pick)} solved", 0.0, true=Pt[pick][ok],
-        query_us=float(np.median([r.seconds for r in res]) * 1e6))
+    pick, ok, pred, query_us = bl.eq5_on_subset(Robot.from_config(sm.params.robot), Lt,
+                                                cfg["eq5_samples"], rng, params)
+    add(f"eq. 5 multi-start SLSQP ({params.starts} starts)", lambda X: pred,
+        f"{ok.sum()} of {len(pick)} solved", 0.0, true=Pt[pick][ok], query_us=query_us)
 
     table = tables.summarise(pd.DataFrame(rows), [f"LoLiMoT {n}" for n in LOLIMOT])
     write_table(table, sm.output.csv, title="Baselines on the same split",

@@ -5,7 +5,6 @@ the paper-faithful model, on the 2-D slice of the length space through the media
 sample along the two most-split inputs (the other lengths held at that sample's values).
 """
 
-import numpy as np
 import pandas as pd
 from matplotlib.patches import Rectangle
 
@@ -13,6 +12,7 @@ from cablefk.data.dataset import dataset_arrays
 from cablefk.files import rule_log, save_figure
 from cablefk.learn.fk import FKModel
 from cablefk.report import plots
+from cablefk.report.lolimot_slice import validity_slice
 
 OUTPUT = 2  # z
 
@@ -21,59 +21,41 @@ def main(sm) -> None:
     reg = model.models[OUTPUT]
     L, _ = dataset_arrays(pd.read_parquet(sm.input.dataset), "train",
                           sm.params.angle_limit_deg)
-    loc = reg.local_models()
-    n_in = L.shape[1]
-    counts = np.bincount(reg.splits_[:, 1], minlength=n_in) if len(reg.splits_) else np.zeros(n_in)
-    dims = sorted(np.argsort(-counts, kind="stable")[:2].tolist())
-    anchor = L[np.argmin(np.linalg.norm(L - np.median(L, axis=0), axis=1))]
-
-    grid = [np.linspace(L[:, d].min(), L[:, d].max(), 201) for d in dims]
-    G0, G1 = np.meshgrid(*grid)
-    Xs = np.tile(anchor, (G0.size, 1))
-    Xs[:, dims[0]], Xs[:, dims[1]] = G0.ravel(), G1.ravel()
-    with np.errstate(invalid="ignore"):
-        zsc = np.where(np.isfinite(loc["sigma"]),
-                       (Xs[:, None, :] - loc["centre"]) / loc["sigma"], 0)
-    logmu = -0.5 * np.sum(zsc**2, axis=2)
-    phi = np.exp(logmu - logmu.max(axis=1, keepdims=True))
-    phi /= phi.sum(axis=1, keepdims=True)  # eq. 10 on the slice, (grid, M)
+    sl = validity_slice(reg, L)
+    dims, anchor, grid, phi, loc = sl.dims, sl.anchor, sl.grid, sl.phi, sl.loc
+    G0, G1 = sl.mesh()
 
     fig, axes = plots.figure(1, 3, figsize=(11, 3.7))
     mm = 1e3
     ax = axes[0]
     ax.scatter(L[:, dims[0]] * mm, L[:, dims[1]] * mm, s=1, c="0.8", rasterized=True,
                label="training lengths")
-    others = [d for d in range(n_in) if d not in dims]
-    holds = [bool(np.all((loc["lo"][i] <= anchor) & (anchor <= loc["hi"][i])))
-             for i in range(len(loc["lo"]))]
-    cut = 0
-    for i in range(len(loc["lo"])):
-        on_slice = all(loc["lo"][i, d] <= anchor[d] <= loc["hi"][i, d] for d in others)
-        cut += on_slice
-        lo, hi = loc["lo"][i, dims] * mm, loc["hi"][i, dims] * mm
-        ax.add_patch(Rectangle(lo, *(hi - lo), fill=False, lw=1.6 if holds[i] else 0.7,
-                               ec="C3" if holds[i] else "0.3", ls="-" if on_slice else ":"))
-        if on_slice:  # the neuron's number, as in the legend of (c)
+    rects = sl.rectangles()
+    for i, r in enumerate(rects):
+        lo, hi = r["lo"] * mm, r["hi"] * mm
+        ax.add_patch(Rectangle(lo, *(hi - lo), fill=False, lw=1.6 if r["holds"] else 0.7,
+                               ec="C3" if r["holds"] else "0.3", ls="-" if r["on_slice"] else ":"))
+        if r["on_slice"]:  # the neuron's number, as in the legend of (c)
             ax.text(*(lo + hi) / 2, str(i + 1), fontsize=6, ha="center", va="center", color="0.2")
+    cut = sum(r["on_slice"] for r in rects)
     ax.plot(anchor[dims[0]] * mm, anchor[dims[1]] * mm, "k+", ms=10, label="slice point")
     ax.plot([], [], color="C3", lw=1.6, label="rectangle holding the slice point")
-    ax.plot([], [], color="0.3", lw=0.7, label=f"cut by the slice (solid, {cut} of {len(holds)})")
+    ax.plot([], [], color="0.3", lw=0.7, label=f"cut by the slice (solid, {cut} of {len(rects)})")
     ax.set(xlabel=f"$l_{dims[0] + 1}$ (mm)", ylabel=f"$l_{dims[1] + 1}$ (mm)",
            title=f"(a) {len(loc['lo'])} rectangles of output z")
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), fontsize=7, ncol=2)
 
     ax = axes[1]
-    winner = phi.argmax(axis=1).reshape(G0.shape)
+    winner = phi.argmax(axis=2)
     ax.pcolormesh(G0 * mm, G1 * mm, winner, cmap="tab20", shading="auto", alpha=0.5)
-    for i in range(phi.shape[1]):
-        ax.contour(G0 * mm, G1 * mm, phi[:, i].reshape(G0.shape), levels=[0.5], colors="k",
+    for i in range(phi.shape[2]):
+        ax.contour(G0 * mm, G1 * mm, phi[..., i], levels=[0.5], colors="k",
                    linewidths=0.6)
     ax.set(xlabel=f"$l_{dims[0] + 1}$ (mm)", ylabel=f"$l_{dims[1] + 1}$ (mm)",
            title="(b) dominant validity, contours $\\Phi_i = 0.5$")
 
     ax = axes[2]
-    row = np.abs(grid[1] - anchor[dims[1]]).argmin()
-    line = phi.reshape(*G0.shape, -1)[row]
+    line = sl.line()
     for i in range(line.shape[1]):
         if line[:, i].max() > 0.05:
             ax.plot(grid[0] * mm, line[:, i], lw=1, label=f"neuron {i + 1}")

@@ -6,6 +6,7 @@
 - :func:`fit_rbf`: an RBF kernel model (kernel ridge regression with a Gaussian kernel on a
   subset of the training data), width and penalty chosen the same way.
 - :func:`time_single_queries`: median wall time of one-sample queries, us.
+- :func:`eq5_on_subset`: the eq. 5 multi-start on a random subset of test rows.
 
 All models map cable lengths ``(m, n)`` in m to poses ``(m, 6)`` in m and rad.
 """
@@ -160,3 +161,20 @@ def time_batch(predict: Callable[[FloatArray], Any], samples: ArrayLike,
     t0 = time.perf_counter()
     predict(X)
     return float(len(X) / (time.perf_counter() - t0))
+
+
+def eq5_on_subset(robot, lengths: ArrayLike, n: int, rng: np.random.Generator, params
+                  ) -> tuple[NDArray[np.int64], NDArray[np.bool_], FloatArray, float]:
+    """Eq. 5 multi-start (:func:`cablefk.physics.statics.lowest_equilibrium` with ``params``)
+    on ``n`` rows of ``lengths`` ``(m, n_cables)`` m drawn with ``rng`` (the exact reference,
+    no training): the rows picked (sorted), which of them were solved (finite pose), the
+    solved poses ``(k, 6)`` m, rad, and the median solve time (us)."""
+    from cablefk.physics.statics import lowest_equilibrium
+
+    L = np.asarray(lengths, dtype=float)
+    pick = np.sort(rng.choice(len(L), size=min(int(n), len(L)), replace=False))
+    res = [lowest_equilibrium(robot, L[i], seed=int(rng.integers(2**31)), params=params)
+           for i in pick]
+    ok = np.array([np.all(np.isfinite(r.pose)) for r in res])
+    poses = np.array([r.pose for r in res])
+    return pick, ok, poses[ok], float(np.median([r.seconds for r in res]) * 1e6)

@@ -110,3 +110,16 @@ def baseline_notes(n_test: int, cfg: Mapping[str, Any]) -> str:
     n_mlp = len(cfg["mlp_hidden"]) * len(cfg["mlp_alpha"])
     n_rbf = len(cfg["rbf_gamma"]) * len(cfg["rbf_alpha"])
     return BASELINE_NOTES.format(n_test=n_test, n_mlp=n_mlp, n_rbf=n_rbf, **cfg)
+
+
+def neuron_note(neurons: Mapping[str, int]) -> str:
+    """A model's neurons per output, as the baselines table notes them."""
+    return "neurons " + ", ".join(f"{o} {n}" for o, n in neurons.items())
+
+
+def lolimot_fit_seconds(timing: Mapping[str, Any]) -> dict[str, float]:
+    """The LoLiMoT fit times (s) of a results/performance_train_fk.json record
+    (``fit_seconds``), with ``improved`` the sum of its ``improved_k*`` fits."""
+    fit_s = dict(timing["fit_seconds"])
+    fit_s["improved"] = sum(v for k, v in fit_s.items() if k.startswith("improved_k"))
+    return fit_s
