@@ -370,7 +370,9 @@ def test_fk_model_solve_certifies_its_answers(tmp_path):
     assert bad.certified is False and bad.certificate.status == "infeasible"
 
 
-@pytest.mark.parametrize("name", ["uneven", "paper", "ring5"])
+# The uneven robot's case takes ~6 s (branch and bound at the edge): in `make test` only.
+@pytest.mark.parametrize("name", [pytest.param("uneven", marks=pytest.mark.slow), "paper",
+                                  "ring5"])
 def test_lengths_at_the_edge_of_feasibility_are_decided(name):
     """Lengths scaled to just above where the outer balls meet: the solver can stall there;
     every answer is still a proof (infeasible, or certified and fitting), never a guess."""

@@ -57,6 +57,7 @@ def test_format_pose_si():
     assert "0.001000 m" in text and "3.141593 rad" in text
 
 
+@pytest.mark.slow  # a process of its own (main() is tested in-process)
 def test_console_script_runs(model_file):
     path, model, lengths = model_file
     exe = Path(sys.executable).with_name("cablefk")
@@ -66,6 +67,7 @@ def test_console_script_runs(model_file):
     assert proc.stdout.splitlines()[0].endswith("mm")
 
 
+@pytest.mark.slow  # two processes of their own
 def test_console_script_errors_are_one_line_exit_2(model_file, tmp_path):
     path, _, _ = model_file
     truncated = tmp_path / "truncated.json"

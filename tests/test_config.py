@@ -137,7 +137,10 @@ INTEGERS = [p for p in NUMBERS if p[:2] != ("statics", "clarabel")
             and "integer" in str(schema_at(p).get("type"))]
 
 
-@pytest.mark.parametrize("bad", [float("nan"), float("inf"), -float("inf")])
+# nan in the fast tier; the infinities (the same check, ~1 s each) in `make test`.
+@pytest.mark.parametrize("bad", [float("nan"), pytest.param(float("inf"), marks=pytest.mark.slow),
+                                 pytest.param(-float("inf"), marks=pytest.mark.slow)],
+                         ids=["nan", "inf", "-inf"])
 def test_every_number_refuses_nan_and_infinity(bad):
     cfg = load_repo_config()
     assert len(NUMBERS) > 100

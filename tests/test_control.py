@@ -106,6 +106,7 @@ def centre_below(robot, depth):
 @given(name=st.sampled_from(sorted(ROBOTS)),
        offset=st.lists(st.floats(-0.05, 0.05), min_size=3, max_size=3),
        v=st.lists(st.floats(-0.2, 0.2), min_size=3, max_size=3))
+@pytest.mark.slow  # ~1 s quiet
 def test_point_mass_jacobian_matches_finite_differences(name, offset, v):
     robot = ROBOTS[name]()
     c = centre_below(robot, 0.2) + np.asarray(offset)

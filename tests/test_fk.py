@@ -152,6 +152,7 @@ def test_selection_by_validation_uses_the_held_out_minimum():
         FKModel(3, "lengths", robot).fit(L, pose).validation_counts()
 
 
+@pytest.mark.slow  # ~1 s quiet
 def test_train_models_makes_the_three_models():
     robot, L, pose = synthetic_dataset(1200)
     settings_ = {"k_sigma": 0.4, "min_samples_leaf": None, "ridge": 1e-10,

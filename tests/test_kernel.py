@@ -148,6 +148,7 @@ def test_pickling_keeps_the_compiled_path():
     assert reg._fused._kernel is not None
 
 
+@pytest.mark.slow  # a process of its own, ~2 s
 def test_numpy_fallback_gives_the_same_poses(tmp_path):
     model, L = _model("paper", "trilateration+lengths")
     path = tmp_path / "fk.json"
