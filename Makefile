@@ -64,8 +64,12 @@ smoke-reference: $(STAMP)
 test: lint
 	CABLEFK_REQUIRE_EXTENSION=1 $(BIN)/python -m pytest -q
 
+# test-fast spreads the unit tests over 2 workers (pytest-xdist, pinned in the lock; TEST_JOBS=1
+# runs them in one process). `make test` stays one process: there the smoke runs, started in
+# threads at collection (tests/conftest.py), keep the second core busy.
+TEST_JOBS ?= 2
 test-fast: $(STAMP)
-	$(BIN)/python -m pytest -q -m "not slow"
+	$(BIN)/python -m pytest -q -m "not slow" $(if $(filter-out 1,$(TEST_JOBS)),-n $(TEST_JOBS))
 
 # The smoke pipeline through workflow/profiles/slurm on a real single-node SLURM that
 # tests/slurm/single_node.sh brings up (as root; it installs Debian's SLURM if missing) and

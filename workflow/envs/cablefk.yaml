@@ -27,6 +27,7 @@ dependencies:
     - cycler==0.12.1
     - docutils==0.22.4
     - dpath==2.2.0
+    - execnet==2.1.2
     - fastjsonschema==2.22.3
     - fonttools==4.69.1
     - gitdb==4.0.12
@@ -70,6 +71,7 @@ dependencies:
     - PyOpenGL==3.1.10
     - pyparsing==3.3.3
     - pytest==9.2.0
+    - pytest-xdist==3.8.0
     - python-dateutil==4.0.0
     - PyYAML==6.0.4
     - qdldl==0.1.9.post1
