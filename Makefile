@@ -4,7 +4,8 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 CORES  ?= all
-# bash for `set -o pipefail` (the venv step filters pip's output and must keep its exit status).
+# bash for `set -o pipefail` (the venv step filters pip's output and must keep its exit status;
+# the filter itself may match nothing, when every pin is installed already).
 SHELL  := /bin/bash
 
 .PHONY: reproduce verify smoke-reference test test-fast test-slurm mutation lint report clean-results venv
@@ -21,7 +22,7 @@ $(STAMP): pyproject.toml setup.py requirements.lock src/cablefk/learn/_fastfk.c 
 	@echo "venv [2/4] pip 26.3"
 	$(BIN)/python -m pip install --quiet --progress-bar off --upgrade "pip==26.3"
 	@echo "venv [3/4] $$(grep -c '==' requirements.lock) pinned packages from requirements.lock (about 1.5 min; pip names each one)"
-	set -o pipefail; $(BIN)/python -m pip install --progress-bar off -r requirements.lock | grep --line-buffered -E '^(Collecting|Successfully installed)' | cut -c1-100
+	set -o pipefail; $(BIN)/python -m pip install --progress-bar off -r requirements.lock | { grep --line-buffered -E '^(Collecting|Successfully installed)' || true; } | cut -c1-100
 	@echo "venv [4/4] cablefk itself, compiling the FK kernels"
 	$(BIN)/python -m pip install --quiet --progress-bar off --no-deps --no-build-isolation -e .
 	touch $(STAMP)
