@@ -21,6 +21,7 @@ def test_bad_input_is_refused_naming_its_key(case, tmp_path):
     assert case.key in case.run(tmp_path)  # the command-line cases also check: exit 2, one line
 
 
+@pytest.mark.slow  # > 1 s
 def test_the_table_of_bad_inputs_is_current(tmp_path):
     assert bad_inputs.DOC.read_text() == bad_inputs.render(tmp_path), (
         "docs/bad_inputs.md is out of date: run `.venv/bin/python -m tests.bad_inputs`")

@@ -210,6 +210,7 @@ def test_bad_lengths_raise_naming_lengths(bad):
         cm.certify(paper_robot(), bad)
 
 
+@pytest.mark.slow  # > 1 s
 def test_solver_failure_is_never_certified(monkeypatch):
     robot = paper_robot()
     L = robot.ik(np.array([[0.0, 0.0, -0.1, 0.0, 0.0, 0.0]]))[0]
@@ -345,6 +346,7 @@ def test_a_two_rotation_face_is_tied():
     assert cert.upper_bound <= ref.pose[2] + TOL
 
 
+@pytest.mark.slow  # > 1 s
 def test_fk_model_solve_certifies_its_answers(tmp_path):
     """FKModel.solve(..., certify=True) on a small model of the uneven robot."""
     from cablefk.learn.fk import FKModel
@@ -370,9 +372,8 @@ def test_fk_model_solve_certifies_its_answers(tmp_path):
     assert bad.certified is False and bad.certificate.status == "infeasible"
 
 
-# The uneven robot's case takes ~6 s (branch and bound at the edge): in `make test` only.
-@pytest.mark.parametrize("name", [pytest.param("uneven", marks=pytest.mark.slow), "paper",
-                                  "ring5"])
+@pytest.mark.slow  # 2 to 6 s each (branch and bound at the edge): in `make test` only
+@pytest.mark.parametrize("name", ["uneven", "paper", "ring5"])
 def test_lengths_at_the_edge_of_feasibility_are_decided(name):
     """Lengths scaled to just above where the outer balls meet: the solver can stall there;
     every answer is still a proof (infeasible, or certified and fitting), never a guess."""

@@ -177,6 +177,7 @@ def test_open_loop_point_mass_follows_the_helix_exactly():
     assert result.errors.max() < 1e-6
 
 
+@pytest.mark.slow  # > 1 s
 def test_larger_end_effector_gives_larger_open_loop_error():
     base = paper_robot()
     helix = Helix(t_end=2.5, duration=3.0, offset=(0.0, 0.0, 0.08))

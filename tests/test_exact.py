@@ -288,6 +288,7 @@ def test_corroboration_needs_both_starts_at_one_minimum_near_the_estimate():
 TOO_SHORT_FOR_THE_EE = [0.2406909225, 0.3120883576, 0.3117519369, 0.2230293976]
 
 
+@pytest.mark.slow  # > 1 s
 def test_lengths_too_short_for_the_rigid_ee_are_proved_infeasible():
     from cablefk.physics.balls import lowest_point_in_balls, no_pose_fits, outer_radii
 

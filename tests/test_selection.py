@@ -93,6 +93,7 @@ def test_budget_drops_the_cheapest_neurons_first():
         trim_to_budget([flat], [9], 4)
 
 
+@pytest.mark.slow  # > 1 s
 def test_selection_reads_only_the_held_out_share_of_the_training_split():
     robot, L, pose = synthetic_dataset(1200)
     settings_ = {"k_sigma": 0.4, "validation_fraction": 0.25, "max_neurons": 30,

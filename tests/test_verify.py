@@ -298,6 +298,7 @@ def _path_figure(noise: float, seed: int):
     return fig
 
 
+@pytest.mark.slow  # > 1 s
 def test_noise_level_data_changes_do_not_change_a_figure(tmp_path):
     digests = set()
     for k, noise in enumerate((0.0, 1e-13, 1e-13, 1e-13)):
