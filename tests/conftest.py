@@ -121,7 +121,10 @@ def _start_run(name: str, factory) -> object:
 def pytest_collection_finish(session):
     """Start every smoke run that a selected test needs (none under ``-m "not slow"``)."""
     factory = getattr(session.config, "_tmp_path_factory", None)
-    if factory is None or session.config.option.collectonly:
+    # Under pytest-xdist each worker collects every test: there a run starts only when a
+    # test of that worker needs it (`make test` runs in one process).
+    if (factory is None or session.config.option.collectonly
+            or hasattr(session.config, "workerinput")):
         return
     needed = {f for item in session.items for f in getattr(item, "fixturenames", ())}
     if "smoke_layout" in needed:
