@@ -106,6 +106,7 @@ def centre_below(robot, depth):
 @given(name=st.sampled_from(sorted(ROBOTS)),
        offset=st.lists(st.floats(-0.05, 0.05), min_size=3, max_size=3),
        v=st.lists(st.floats(-0.2, 0.2), min_size=3, max_size=3))
+@pytest.mark.slow  # ~1 s quiet
 def test_point_mass_jacobian_matches_finite_differences(name, offset, v):
     robot = ROBOTS[name]()
     c = centre_below(robot, 0.2) + np.asarray(offset)
@@ -176,6 +177,7 @@ def test_open_loop_point_mass_follows_the_helix_exactly():
     assert result.errors.max() < 1e-6
 
 
+@pytest.mark.slow  # > 1 s
 def test_larger_end_effector_gives_larger_open_loop_error():
     base = paper_robot()
     helix = Helix(t_end=2.5, duration=3.0, offset=(0.0, 0.0, 0.08))
