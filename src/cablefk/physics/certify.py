@@ -46,6 +46,7 @@ from __future__ import annotations
 
 import dataclasses
 import heapq
+import math
 import time
 from collections.abc import Mapping
 from typing import Any
@@ -54,7 +55,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy import sparse
 
-from cablefk.model.robot import Robot, angles_from_rotation, check_lengths
+from cablefk.model.robot import Robot, check_lengths
 from cablefk.physics.balls import outer_radii
 from cablefk.physics.equilibrium import Certificate
 
@@ -152,6 +153,27 @@ def quaternion_rotation(q: ArrayLike) -> FloatArray:
     q = q / np.linalg.norm(q)
     Q = np.outer(q, q)
     return (_RMAP @ np.array([Q[i, j] for i, j in _TRI4])).reshape(3, 3)
+
+
+def _start_pose(position: FloatArray, q: FloatArray) -> FloatArray:
+    """``(6,)`` pose of a COM position and a quaternion ``(w, x, y, z)``, angles as
+    :func:`cablefk.model.robot.angles_from_rotation` reads them (scalar maths: this runs once
+    per query, where numpy's per-call overhead is most of the cost)."""
+    w, x, y, z = (float(v) for v in q / np.linalg.norm(q))
+    r20, r21, r22 = 2 * (x * z - w * y), 2 * (y * z + w * x), w * w - x * x - y * y + z * z
+    r10, r00 = 2 * (x * y + w * z), w * w + x * x - y * y - z * z
+    beta = math.asin(min(1.0, max(-1.0, -r20)))
+    return np.array([position[0], position[1], position[2], math.atan2(r21, r22), beta,
+                     math.atan2(r10, r00)])
+
+
+def _rotation_one(angles: FloatArray) -> FloatArray:
+    """``Rz(gamma) Ry(beta) Rx(alpha)`` of one ``(3,)`` angle set (eq. 2, scalar maths)."""
+    ca, cb, cg = (math.cos(float(v)) for v in angles)
+    sa, sb, sg = (math.sin(float(v)) for v in angles)
+    return np.array([[cg * cb, cg * sb * sa - sg * ca, cg * sb * ca + sg * sa],
+                     [sg * cb, sg * sb * sa + cg * ca, sg * sb * ca - cg * sa],
+                     [-sb, cb * sa, cb * ca]])
 
 
 class _Program:
@@ -331,42 +353,57 @@ class _Program:
         return b
 
     # ---------------------------------------------------------------- rigorous bounds
+    def _segments(self) -> tuple:
+        """Index arrays of the cones (built once): nonnegative rows, ``(k, d)`` rows of the
+        second-order cones, and ``(start, side)`` of the PSD block."""
+        if not hasattr(self, "_segs"):
+            nonneg, soc, psd, k = [], [], None, 0
+            for kind, d in self.cones:
+                size = d * (d + 1) // 2 if kind == "psd" else d
+                if kind == "nonneg":
+                    nonneg += range(k, k + size)
+                elif kind == "soc":
+                    soc.append(range(k, k + size))
+                elif kind == "psd":
+                    psd = (k, int(d))
+                k += size
+            self._segs = (np.array(nonneg, dtype=int), np.array(soc, dtype=int), psd)
+        return self._segs
+
     def project_dual(self, z: FloatArray) -> FloatArray:
         """``z`` projected onto the dual cone (all cones here are self-dual; the zero cone's
         dual is free)."""
         y = np.array(z, dtype=float)
-        k = 0
-        for kind, d in self.cones:
-            size = d * (d + 1) // 2 if kind == "psd" else d
-            seg = y[k:k + size]
-            if kind == "nonneg":
-                np.maximum(seg, 0.0, out=seg)
-            elif kind == "soc":
-                norm = np.linalg.norm(seg[1:])
-                if seg[0] < norm:  # move onto the cone: the nearest point, or the apex
-                    t = (seg[0] + norm) / 2
-                    if t <= 0:
-                        seg[:] = 0.0
-                    else:
-                        seg[1:] *= t / norm
-                        seg[0] = t
-            elif kind == "psd":
-                seg[:] = _svec(_clip_psd(_smat(seg, int(d))))
-            k += size
+        nonneg, soc, (start, side) = self._segments()
+        if nonneg.size:
+            y[nonneg] = np.maximum(y[nonneg], 0.0)
+        seg = y[soc]                                 # (k, d): head, then body
+        head, norm = seg[:, 0], np.linalg.norm(seg[:, 1:], axis=1)
+        out = head < norm                            # move onto the cone: nearest point or apex
+        if out.any():
+            t = np.maximum((head + norm) / 2, 0.0)
+            scale = np.divide(t, norm, out=np.zeros_like(t), where=norm > 0)
+            seg[out, 1:] *= scale[out, None]
+            seg[out, 0] = t[out]
+            y[soc] = seg
+        size = side * (side + 1) // 2
+        y[start:start + size] = _svec(_clip_psd(_smat(y[start:start + size], side)))
         return y
 
     def x_box(self, lengths: FloatArray) -> tuple[FloatArray, FloatArray]:
         """A box holding every feasible ``x``: COM in each outer ball's box, quaternion and
         ``Q`` entries within their ranges on the unit sphere (or the node's box)."""
-        radii = outer_radii(self.robot, lengths)
-        lo = np.full(self.nx, -1.0)
-        hi = np.full(self.nx, 1.0)
+        if not hasattr(self, "_box0"):
+            lo, hi = np.full(self.nx, -1.0), np.full(self.nx, 1.0)
+            for t, (i, j) in enumerate(_TRI4):
+                lo[self.iQ + t], hi[self.iQ + t] = (0.0, 1.0) if i == j else (-0.5, 0.5)
+            self._box0 = (lo, hi, np.linalg.norm(self.robot.attachments, axis=1))
+        lo, hi, reach = (v.copy() for v in self._box0)
+        radii = np.asarray(lengths, dtype=float) + reach   # the outer balls of eq. 6
         lo[:3] = np.max(self.robot.anchors - radii[:, None], axis=0)
         hi[:3] = np.min(self.robot.anchors + radii[:, None], axis=0)
         if self.lifted:
             lo[self.iq:self.iq + 4], hi[self.iq:self.iq + 4] = self.box
-        for t, (i, j) in enumerate(_TRI4):
-            lo[self.iQ + t], hi[self.iQ + t] = (0.0, 1.0) if i == j else (-0.5, 0.5)
         return lo, hi
 
     def dual_bound(self, z: FloatArray, b: FloatArray, box: tuple) -> float:
@@ -402,27 +439,40 @@ class _Program:
         return top, ratio
 
 
+_TRI4_I, _TRI4_J = (np.array(v) for v in zip(*_TRI4, strict=True))
+
+
 def _unpack(tri: FloatArray) -> FloatArray:
     Q = np.zeros((4, 4))
-    for t, (i, j) in enumerate(_TRI4):
-        Q[i, j] = Q[j, i] = tri[t]
+    Q[_TRI4_I, _TRI4_J] = tri
+    Q[_TRI4_J, _TRI4_I] = tri
     return Q
 
 
+def _svec_index(d: int) -> tuple:
+    """Row and column of each svec entry of a ``d x d`` matrix (upper triangle, column-major)
+    and its scale (1 on the diagonal, sqrt 2 off it), cached."""
+    if d not in _SVEC:
+        ij = [(i, j) for j in range(d) for i in range(j + 1)]
+        i, j = (np.array(v) for v in zip(*ij, strict=True))
+        _SVEC[d] = (i, j, np.where(i == j, 1.0, _SQRT2))
+    return _SVEC[d]
+
+
+_SVEC: dict[int, tuple] = {}
+
+
 def _smat(v: FloatArray, d: int) -> FloatArray:
+    i, j, scale = _svec_index(d)
     M = np.zeros((d, d))
-    k = 0
-    for j in range(d):
-        for i in range(j + 1):
-            M[i, j] = M[j, i] = v[k] if i == j else v[k] / _SQRT2
-            k += 1
+    M[i, j] = v / scale
+    M[j, i] = v / scale
     return M
 
 
 def _svec(M: FloatArray) -> FloatArray:
-    d = len(M)
-    return np.array([M[i, j] if i == j else M[i, j] * _SQRT2
-                     for j in range(d) for i in range(j + 1)])
+    i, j, scale = _svec_index(len(M))
+    return M[i, j] * scale
 
 
 def _clip_psd(M: FloatArray) -> FloatArray:
@@ -554,7 +604,7 @@ class Certifier:
         refinement runs, not the numpy path's slow safety net."""
         from cablefk.physics import exact
 
-        pose = np.r_[position, angles_from_rotation(quaternion_rotation(q))]
+        pose = _start_pose(position, q)
         setup = exact.compiled_setup(self.robot)
         one = None if setup is None else exact.solve_one(
             setup, self.robot, np.ascontiguousarray(L), np.ascontiguousarray(pose),
@@ -568,7 +618,8 @@ class Certifier:
         if status not in ("exact", "neutral"):
             return None
         pose = one.pose
-        fit = np.linalg.norm(self.robot.cable_vectors(pose[None])[0], axis=1) - L
+        chords = self.robot.anchors - pose[:3] - self.robot.attachments @ _rotation_one(pose[3:]).T
+        fit = np.sqrt(np.einsum("ij,ij->i", chords, chords)) - L
         if fit.max() > self.params.fit_tol:
             return None
         return _Candidate(pose, one.tension, one.taut, float(one.residual), status,
