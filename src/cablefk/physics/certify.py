@@ -411,10 +411,10 @@ class _Program:
         y = self.project_dual(z)
         r = self.c + self.AT @ y
         lo, hi = box
-        value = -b @ y + np.sum(np.minimum(r * lo, r * hi))
+        value = float(-b @ y + np.where(r > 0, r * lo, r * hi).sum())
         # One dot product's rounding: the bound stays a bound in floating point.
-        slack = 1e-14 * (np.abs(b) @ np.abs(y) + np.sum(np.abs(r) * np.maximum(-lo, hi)) + 1.0)
-        return float(value - slack)
+        slack = 1e-14 * (float(np.abs(b) @ np.abs(y) + np.abs(r) @ np.maximum(-lo, hi)) + 1.0)
+        return value - slack
 
     def infeasible_proved(self, z: FloatArray, b: FloatArray, box: tuple) -> bool:
         """Farkas: ``y`` in the dual cone with ``b'y < min over the box of (A'y)'x`` proves
@@ -476,6 +476,13 @@ def _svec(M: FloatArray) -> FloatArray:
 
 
 def _clip_psd(M: FloatArray) -> FloatArray:
+    """``M`` with its negative eigenvalues set to zero (``M`` itself when it is PSD: a
+    Cholesky factor of ``M`` proves that at half the cost of an eigendecomposition)."""
+    try:
+        np.linalg.cholesky(M)
+        return M
+    except np.linalg.LinAlgError:
+        pass
     vals, vecs = np.linalg.eigh(M)
     if vals[0] >= 0:
         return M
@@ -520,8 +527,10 @@ class Certifier:
         out = self._certify(L, t0)
         if spread and out.status in ("certified", "tied"):
             unique, width = self._position_spread(L, out)
-            out = dataclasses.replace(out, unique_position=unique, position_spread=width)
-        return dataclasses.replace(out, seconds=time.perf_counter() - t0)
+            object.__setattr__(out, "unique_position", unique)  # a record of our own making
+            object.__setattr__(out, "position_spread", width)
+        object.__setattr__(out, "seconds", time.perf_counter() - t0)
+        return out
 
     def certify_many(self, lengths: ArrayLike, spread: bool = False) -> list[Certificate]:
         """Certificates of ``(m, n)`` length sets, one per row (the root program reused)."""
