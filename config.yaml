@@ -170,7 +170,7 @@ benchmarks:             # sizes of every timing benchmark (the performance_* rul
   timing_repeats: 2000          # single-sample queries timed per model (performance_lolimot, baselines), count
   control_ticks: 20000          # control ticks timed without the plant (performance_control), count
   certify_samples: 300          # kept dataset samples certified one at a time and as a batch (performance_certify), count
-  certify_eq5_samples: 50       # of those, solved by eq. 5 multi-start too, the ratio's reference (~0.1 s each), count
+  certify_eq5_samples: 100      # of those, solved by eq. 5 multi-start too, the ratio's reference (~0.1 s each), count
   certify_top_heavy_drop_m: 0.04  # the top-heavy variant timed by performance_certify: the robot with every attachment moved this far below the COM, m
   certify_top_heavy_samples: 20   # length sets of the top-heavy variant certified (branch and bound), count
 
