@@ -50,7 +50,9 @@ def test_dry_run_refuses_a_bad_config_before_any_job(case, tmp_path):
 def test_a_thousand_and_one_shards_plan_a_job_each(tmp_path):
     overlay = {"sweeps": {"x": [-0.1, 0.1], "y": [-0.2, 0.2], "z": [-0.04, 0.22],
                           "spacing": [0.1, 0.2, 0.0002]},
-               "dataset": {"shards": 1001, "n_train": 100, "n_test": 50}}
+               "dataset": {"shards": 1001, "n_train": 4000, "n_test": 50},
+               # sizes the parse-time checks accept for 11,709 commanded samples
+               "learning_curves": {"sizes": [1000, 2000]}}
     proc = dry_run(tmp_path, yaml.safe_dump(overlay), "results/dataset.parquet")
     assert proc.returncode == 0, proc.stderr[-3000:]
     counts = dict(re.findall(r"^(dataset_shard|dataset_merge)\s+(\d+)$", proc.stdout, re.M))

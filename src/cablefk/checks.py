@@ -363,3 +363,37 @@ def sweeps_below_the_anchors(cfg: Config) -> Iterator[str]:
                f"(robot.anchors: highest z {robot.anchors[:, 2].max():g} m, plus "
                f"{top - robot.anchors[:, 2].max():.3g} m of attachment): a hanging end-effector "
                "cannot rest there; lower sweeps.z or raise robot.anchors")
+
+
+#: Least simulated time (s) one settle may run, ``sim.max_steps * sim.timestep``: a swing of the
+#: paper's robot takes about a second, so a budget below a tenth of that settles nothing (a
+#: time step of 1e-200 s was accepted and every job hung on its budget before).
+MIN_SETTLE_TIME_S = 0.1
+
+
+@check("sim")
+def settle_budget_covers_a_swing(cfg: Config) -> Iterator[str]:
+    """``sim.max_steps * sim.timestep`` at least :data:`MIN_SETTLE_TIME_S` of simulated time."""
+    dt, steps = float(cfg["sim"]["timestep"]), int(cfg["sim"]["max_steps"])
+    if steps * dt < MIN_SETTLE_TIME_S:
+        yield (f"sim.timestep, sim.max_steps: {steps} steps of {dt:g} s simulate "
+               f"{steps * dt:.3g} s per settle, under {MIN_SETTLE_TIME_S} s: no swing settles "
+               "in that; use a step of a few ms (config.yaml: 0.004) or raise sim.max_steps")
+
+
+@check("robot")
+def inertia_fits_the_frame(cfg: Config) -> Iterator[str]:
+    """The EE's radius of gyration ``sqrt(max(inertia) / mass)`` is no larger than the frame it
+    hangs in (the largest distance between two anchors): an EE that does not fit its frame
+    means a unit slip (g for kg, or a mass of 1e-9 kg, which the settler then blames on the
+    cables)."""
+    robot = cfg["robot"]
+    anchors = np.asarray(robot["anchors"], dtype=float)
+    span = float(np.max(np.linalg.norm(anchors[:, None] - anchors[None], axis=-1)))
+    mass, inertia = float(robot["mass"]), np.asarray(robot["inertia"], dtype=float)
+    if mass > 0 and span > 0 and np.all(inertia > 0):
+        radius = float(np.sqrt(inertia.max() / mass))
+        if radius > span:
+            yield (f"robot.mass, robot.inertia: the EE's radius of gyration sqrt(max inertia / "
+                   f"mass) = {radius:.3g} m exceeds the anchor frame ({span:.3g} m across), so "
+                   "the EE cannot fit in it; is the mass in kg and the inertia in kg m^2?")

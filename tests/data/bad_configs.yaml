@@ -153,3 +153,9 @@
 - case: reach share above 1
   yaml: "dataset: {reach_max_share: 1.5}"
   key: dataset.reach_max_share
+- case: a mass of 1e-9 kg (a unit slip; the settler blamed the cables)
+  yaml: "robot: {mass: 1.0e-9}"
+  key: robot.mass, robot.inertia
+- case: a time step of 1e-200 s (every settle ran out of its budget)
+  yaml: "sim: {timestep: 1.0e-200, tendon_timeconst: 0.008}"
+  key: sim.timestep, sim.max_steps
