@@ -512,6 +512,7 @@ class Certifier:
         self._root = _Program(robot)
         self._spread: dict[int, _Program] = {}
         self._lifted: _Program | None = None
+        self._setup: tuple | None = None  # (exact-FK settings key, its compiled setup)
 
     def certify(self, lengths: ArrayLike, spread: bool = False) -> Certificate:
         """Certificate of one ``(n,)`` length set, m (see the module doc).
@@ -522,8 +523,13 @@ class Certifier:
                 height (four more programs) and set ``unique_position``; otherwise it is
                 None.
         """
-        L = check_lengths(lengths, self.robot.n_cables, "lengths", max_ndim=1)
         t0 = time.perf_counter()
+        L = lengths
+        if not (type(L) is np.ndarray and L.dtype == np.float64
+                and L.shape == (self.robot.n_cables,) and 0.0 < L.min() and L.max() < np.inf):
+            # Not a plain positive float64 row (a NaN fails both comparisons): the full checks,
+            # which name what is wrong.
+            L = check_lengths(lengths, self.robot.n_cables, "lengths", max_ndim=1)
         out = self._certify(L, t0)
         if spread and out.status in ("certified", "tied"):
             unique, width = self._position_spread(L, out)
@@ -614,7 +620,10 @@ class Certifier:
         from cablefk.physics import exact
 
         pose = _start_pose(position, q)
-        setup = exact.compiled_setup(self.robot)
+        key = exact.settings_key()
+        if self._setup is None or self._setup[0] != key:  # the exact FK's constants changed
+            self._setup = (key, exact.compiled_setup(self.robot))
+        setup = self._setup[1]
         one = None if setup is None else exact.solve_one(
             setup, self.robot, np.ascontiguousarray(L), np.ascontiguousarray(pose),
             fallback=fallback)
