@@ -79,3 +79,18 @@ DIRECT = re.compile(r"\.to_(parquet|csv)\(\s*sm\.output|open\(\s*sm\.(output|log
 @pytest.mark.parametrize("script", SCRIPTS, ids=[s.name for s in SCRIPTS])
 def test_no_script_writes_an_output_directly(script):
     assert not DIRECT.findall(script.read_text())
+
+
+def test_progress_lines_pass_items_and_write_whole_lines():
+    import io
+
+    out = io.StringIO()
+    items = list(files.progress_lines(iter(range(5)), 5, "sets", every_s=0.0, stream=out))
+    assert items == [0, 1, 2, 3, 4]
+    lines = out.getvalue().splitlines()
+    assert lines[-1].startswith("sets: 5/5 (") and "\r" not in out.getvalue()
+    assert len(lines) == 5
+    quiet = io.StringIO()
+    list(files.progress_lines(range(3), 3, "sets", every_s=1e9, stream=quiet))
+    assert quiet.getvalue().splitlines() == [quiet.getvalue().splitlines()[-1]]
+    assert quiet.getvalue().startswith("sets: 3/3")

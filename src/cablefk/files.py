@@ -375,6 +375,25 @@ def save_figure(fig: Any, path: str | Path, dpi: int = 150) -> None:
                    Path(folder) / f"{Path(path).stem}.json")
 
 
+def progress_lines(items: Iterable[Any], total: int, label: str, every_s: float = 10.0,
+                   stream: Any = None) -> Iterator[Any]:
+    """``items`` passed through, with a line ``label: k/total (elapsed s)`` written to
+    ``stream`` (stderr) at most every ``every_s`` seconds and after the last item: whole lines a
+    log file shows as they come (a progress bar's carriage returns make one line of them)."""
+    import sys
+    import time
+
+    out = sys.stderr if stream is None else stream
+    start = last = time.perf_counter()
+    done = 0
+    for done, item in enumerate(items, 1):
+        yield item
+        now = time.perf_counter()
+        if now - last >= every_s or done == total:
+            print(f"{label}: {done}/{total} ({now - start:.0f} s)", file=out, flush=True)
+            last = now
+
+
 @contextmanager
 def rule_log(sm: Any) -> Iterator[None]:
     """Send a rule script's stderr (warnings, progress bars, tracebacks) to its ``log:`` file.

@@ -7,11 +7,9 @@ to rest at the lowest minimum?).
 
 import dataclasses
 import functools
-import sys
 
 import numpy as np
 import pandas as pd
-from tqdm import tqdm
 
 from cablefk import files, streams
 from cablefk.data import dataset
@@ -40,8 +38,7 @@ def main(sm) -> None:
     factory = functools.partial(sim.Settler, params=sim.SimParams.from_config(sm.params.sim))
     table = uniqueness.uniqueness_study(
         robot, lengths, study_seed, settings, params, factory, workers=sm.threads,
-        progress=lambda it: tqdm(it, total=count, file=sys.stderr, desc="uniqueness",
-                                 mininterval=10))
+        progress=lambda it: files.progress_lines(it, count, "uniqueness: length sets"))
     table.insert(1, "sample_id", dataset.sample_ids(frame)[chosen])
     files.write_parquet(table, sm.output.sets)
     summary = uniqueness.summarise_uniqueness(table, settings)
