@@ -73,6 +73,8 @@ _SQRT2 = np.sqrt(2.0)
 #: lowest poses (:meth:`Certifier._position_spread`): 1 nm lets the set have an interior while
 #: widening it by only ~sqrt(2 * 0.3 m * 1e-9 m) = 25 um on a 0.3 m pendulum.
 SPREAD_SLACK = 1e-9
+#: The reason of an infeasibility proved by :func:`cablefk.physics.balls.no_pose_fits`.
+_COVERED = "a covering of the rotations leaves no room for the COM (balls.no_pose_fits)"
 
 
 @dataclasses.dataclass(frozen=True)
@@ -585,11 +587,8 @@ class Certifier:
         if best is None:
             # The relaxation has a pose but the polish found none: lengths just too short for
             # the rigid EE are the usual reason, and the covering proves them cheaply.
-            from cablefk.physics.balls import no_pose_fits
-
-            if bool(no_pose_fits(self.robot, L[None])[0]):
-                return self._empty("infeasible", "a covering of the rotations leaves no room "
-                                                 "for the COM (balls.no_pose_fits)")
+            if self._covered(L):
+                return self._empty("infeasible", _COVERED)
         return self._branch_and_bound(L, lower, best, t0)
 
     def _infeasibility_proof(self, L: FloatArray, prog: _Program, z: FloatArray,
@@ -599,11 +598,13 @@ class Certifier:
             return "Farkas certificate of the relaxation"
         if not self._balls_meet(L):
             return "the outer balls of eq. 6 do not meet"
+        return _COVERED if self._covered(L) else ""
+
+    def _covered(self, L: FloatArray) -> bool:
+        """A covering of the rotations proves that no pose fits (tens of milliseconds)."""
         from cablefk.physics.balls import no_pose_fits
 
-        if bool(no_pose_fits(self.robot, L[None])[0]):
-            return "a covering of the rotations leaves no room for the COM (balls.no_pose_fits)"
-        return ""
+        return bool(no_pose_fits(self.robot, L[None])[0])
 
     def _balls_meet(self, L: FloatArray) -> bool:
         from cablefk.physics.balls import lowest_point_in_balls
