@@ -8,7 +8,7 @@ CORES  ?= all
 # the filter itself may match nothing, when every pin is installed already).
 SHELL  := /bin/bash
 
-.PHONY: reproduce verify smoke-reference test test-fast test-slurm mutation mutation-c lint report clean-results venv
+.PHONY: reproduce verify smoke-reference test test-fast test-sweep test-slurm mutation mutation-c lint report clean-results venv
 
 venv: $(STAMP)
 
@@ -80,7 +80,12 @@ smoke-reference: $(STAMP)
 	rm -rf $(SMOKE_DIR)
 
 test: lint
-	CABLEFK_REQUIRE_EXTENSION=1 $(BIN)/python -m pytest -q
+	CABLEFK_REQUIRE_EXTENSION=1 $(BIN)/python -m pytest -q -m "not sweep"
+
+# The sweeps too long for make test (marker `sweep`: the compiled-vs-numpy exact FK on 12,600
+# queries, ~45 s); .ci/run and make mutation-c run them.
+test-sweep: $(STAMP)
+	CABLEFK_REQUIRE_EXTENSION=1 $(BIN)/python -m pytest -q -m sweep
 
 # test-fast spreads the unit tests over 2 workers (pytest-xdist, pinned in the lock; TEST_JOBS=1
 # runs them in one process). `make test` stays one process: there the smoke runs, started in
@@ -117,5 +122,5 @@ mutation: $(STAMP) requirements-mutation.lock
 
 # The C exact FK (physics/_exactfk.c) through the differential test: hand-written mutants,
 # each built into a temporary copy of src/ (tests/mutation_c.py; ~10 s a mutant).
-mutation-c: $(STAMP)
+mutation-c: $(STAMP) test-sweep
 	OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 nice -n 15 $(BIN)/python tests/mutation_c.py

@@ -118,6 +118,35 @@ def _start_run(name: str, factory) -> object:
     return _RUNS[name]
 
 
+def _whole_suite_with_slow_tests(config) -> bool:
+    """Whether this session runs the whole suite, slow tests included (as `make test` does):
+    then every smoke run is needed, and they can start before collection (~7 s here)."""
+    from _pytest.mark.expression import Expression
+
+    option = config.option
+    if (config.args_source != pytest.Config.ArgsSource.TESTPATHS or option.keyword
+            or option.collectonly or getattr(option, "lf", False)
+            or hasattr(config, "workerinput") or getattr(option, "numprocesses", None)):
+        return False
+    markexpr = option.markexpr
+    return not markexpr or Expression.compile(markexpr).evaluate(lambda name: name == "slow")
+
+
+def pytest_sessionstart(session):
+    """Start every smoke run at once when the whole suite runs (see above)."""
+    factory = getattr(session.config, "_tmp_path_factory", None)
+    if factory is not None and _whole_suite_with_slow_tests(session.config):
+        for name in sorted(_smoke_runners()):
+            _start_run(name, factory)
+
+
+def pytest_collection_modifyitems(session, config, items):
+    """Tests that read a smoke run go last, in their collected order: the unit tests then
+    keep a core busy while the runs build, instead of a smoke test blocking them early."""
+    smoke = set(_smoke_runners()) | {"smoke_layout"}
+    items.sort(key=lambda item: bool(smoke & set(getattr(item, "fixturenames", ()))))
+
+
 def pytest_collection_finish(session):
     """Start every smoke run that a selected test needs (none under ``-m "not slow"``)."""
     factory = getattr(session.config, "_tmp_path_factory", None)

@@ -42,7 +42,8 @@ length sets of the uneven robot with their higher minimum; the fast tier draws e
 around that higher minimum, most of them beyond the trust radius in position (1-5 cm, 10-30
 deg) or in angle (0.2-1.8 cm, 50-80 deg): about 40 % of them expose the planted bug (measured
 with it emulated by a huge position trust radius), 36 % a trust angle that is not tested.
-The full sweep (``-m slow``) runs thousands of plain random queries per robot.
+The full sweep (marker ``sweep``: ``make test-sweep``, which ``.ci/run`` and ``make mutation-c``
+run; ``make test`` does not) runs thousands of plain random queries per robot.
 """
 
 from __future__ import annotations
@@ -274,6 +275,7 @@ def test_estimates_beyond_the_trust_radius_run_the_guards():
 
 
 @pytest.mark.slow
+@pytest.mark.sweep
 @pytest.mark.parametrize("name", sorted(ROBOTS))
 def test_random_queries_agree_full_sweep(name):
     """Thousands of queries per robot (about 10 s per robot on the numpy path)."""

@@ -3,10 +3,13 @@
 from __future__ import annotations
 
 import json
+import subprocess
+import sys
+import warnings
 
 import numpy as np
 import pytest
-from sklearn.base import clone
+from sklearn.base import clone, is_regressor
 from sklearn.exceptions import NotFittedError
 from sklearn.utils.estimator_checks import parametrize_with_checks
 
@@ -235,6 +238,41 @@ def test_bad_input_gives_a_clear_error():
         LoLiMoTRegressor.from_dict(json.loads('{"format": "other"}'))
 
 
-@parametrize_with_checks([LoLiMoTRegressor(n_neurons=4)])
+# scikit-learn warns that the estimator does not inherit from its BaseEstimator: by design
+# (cablefk.learn.estimator), and this suite is what shows that the protocol is complete.
+with warnings.catch_warnings():
+    warnings.filterwarnings("ignore", message="Estimator LoLiMoTRegressor does not inherit")
+    _ESTIMATOR_CHECKS = parametrize_with_checks([LoLiMoTRegressor(n_neurons=4)])
+
+
+@_ESTIMATOR_CHECKS
 def test_sklearn_estimator_checks(estimator, check):
     check(estimator)
+
+
+def test_scikit_learn_sees_a_regressor_and_clones_it():
+    model = LoLiMoTRegressor(n_neurons=3, k_sigma=0.5)
+    assert is_regressor(model)
+    copy = clone(model)
+    assert copy is not model and copy.get_params() == model.get_params()
+    assert repr(model) == "LoLiMoTRegressor(k_sigma=0.5, n_neurons=3)"
+    with pytest.raises(ValueError, match="Invalid parameter 'width'"):
+        model.set_params(width=1.0)
+    X, y = _sum2d(300)
+    fitted = model.fit(X, y)
+    assert fitted.score(X, y) == pytest.approx(
+        1 - np.sum((y - fitted.predict(X)) ** 2) / np.sum((y - y.mean()) ** 2))
+
+
+def test_loading_and_querying_a_model_does_not_import_scikit_learn(tmp_path):
+    """scikit-learn costs ~1.4 s to import: a job that only loads a model must not pay it."""
+    X, y = _sum2d(300)
+    LoLiMoTRegressor(n_neurons=3).fit(X, y).save(tmp_path / "m.json")
+    code = ("import sys; from cablefk.learn.lolimot import LoLiMoTRegressor; "
+            "import cablefk.learn.fk; "
+            f"m = LoLiMoTRegressor.load({str(tmp_path / 'm.json')!r}); "
+            "m.predict_one([0.1, 0.2]); m.local_models(); m.truncated(2).to_dict(); "
+            "print(sorted(k for k in sys.modules if k.split('.')[0] == 'sklearn'))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True)
+    assert out.stdout.strip() == "[]"

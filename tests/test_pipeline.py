@@ -87,8 +87,13 @@ def comparable_outputs(workdir: Path) -> dict[str, object]:
     return out
 
 
-def assert_same_outputs(a: Path, b: Path) -> None:
+def assert_same_outputs(a: Path, b: Path, only_right: bool = False) -> None:
+    """Both runs' :func:`comparable_outputs` are equal (``only_right``: ``b`` built a subset
+    of ``a``'s targets, so every output of ``b`` must be in ``a`` and equal there)."""
     left, right = comparable_outputs(a), comparable_outputs(b)
+    if only_right:
+        assert sorted(set(right) - set(left)) == []
+        left = {name: left[name] for name in right}
     assert sorted(left) == sorted(right)
     for name, value in left.items():
         if isinstance(value, pd.DataFrame):
@@ -148,11 +153,21 @@ CLUSTER = ("--executor", "cluster-generic", "--cluster-generic-submit-cmd", "bas
            "--jobs", "2")
 
 
+def compared_tables(workdir: Path, configs: tuple[Path, ...] = (SMOKE,)) -> list[str]:
+    """Every table of reports/ that is not a timing: what the reruns below are compared on."""
+    return [t for t in expected_targets(workdir, configs)
+            if t.startswith("reports/") and not SPEC.is_timing_file(t)]
+
+
 def cluster_run_after_interrupt(workdir: Path) -> Path:
     """Start the smoke pipeline under :data:`CLUSTER`, kill it once a first result is written,
-    and resume it (fixture ``smoke_cluster_run``)."""
+    and resume it (fixture ``smoke_cluster_run``). It builds what its test compares: the
+    tables of :func:`compared_tables` and the results they need. The figures and the timing
+    rules, which no comparison reads, are left to the local run (and to `make test-slurm`,
+    which runs every target under a real cluster's executor)."""
     workdir.mkdir(parents=True, exist_ok=True)
-    proc = subprocess.Popen(snakemake_cmd(workdir, *CLUSTER), cwd=workdir,
+    targets = tuple(compared_tables(workdir))
+    proc = subprocess.Popen(snakemake_cmd(workdir, *CLUSTER, targets=targets), cwd=workdir,
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                             start_new_session=True)
     deadline = time.monotonic() + 300
@@ -166,7 +181,7 @@ def cluster_run_after_interrupt(workdir: Path) -> Path:
         proc.wait(timeout=60)
     (workdir / ".interrupted").write_text(str(interrupted))
     shutil.rmtree(workdir / ".snakemake" / "locks", ignore_errors=True)
-    run_pipeline(workdir, *CLUSTER)
+    run_pipeline(workdir, *CLUSTER, targets=targets)
     return workdir
 
 
@@ -176,7 +191,10 @@ def test_cluster_executor_after_interrupt_gives_the_same_bytes(smoke_run, smoke_
     killed part-way and resumed, gives the local run's datasets, models and tables, byte for
     byte (timings aside)."""
     assert (smoke_cluster_run / ".interrupted").read_text() == "True"
-    assert_same_outputs(smoke_run, smoke_cluster_run)
+    tables = compared_tables(smoke_cluster_run)
+    assert "reports/comparison.csv" in tables and "figures/" not in " ".join(tables)
+    assert all((smoke_cluster_run / t).is_file() for t in tables)
+    assert_same_outputs(smoke_run, smoke_cluster_run, only_right=True)
 
 
 def three_cable_run(workdir: Path) -> Path:
@@ -277,8 +295,7 @@ def perturbed_run(workdir: Path) -> Path:
     override = workdir.with_name(workdir.name + "_perturbed.yaml")
     override.write_text(yaml.safe_dump({"robot": {"anchors": anchors}}))
     configs = (SMOKE, override)
-    targets = [t for t in expected_targets(workdir, configs)
-               if t.startswith("reports/") and not SPEC.is_timing_file(t)]
+    targets = compared_tables(workdir, configs)
     targets += [t for t in BYTE_STABLE_UNDER_NOISE if t.startswith("figures/")]
     assert "reports/comparison.csv" in targets
     run_pipeline(workdir, configs=configs, targets=tuple(targets))

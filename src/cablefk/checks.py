@@ -13,8 +13,9 @@ path, its value and the fix. It runs, in order:
 3. the checks registered with :func:`check`, each on one concern that needs more than one key
    (the sweeps against the sample cap, the helix against the sweeps).
 
-A new check is one function decorated with ``@check("section", ...)`` that yields problem
-lines (``"key.path: value ...; fix"``); nothing else needs to change.
+A new check is one function that yields problem lines (``"key.path: value ...; fix"``), with
+its sections added to the table at the end of this module (``check("section", ...)(fn)``
+registers one from elsewhere); nothing else needs to change.
 """
 
 from __future__ import annotations
@@ -82,7 +83,6 @@ def _refused(build: Callable[[], Any]) -> Iterator[str]:
 
 
 # ------------------------------------------------------------------ library constructors
-@check("robot")
 def robot_builds(cfg: Config) -> Iterator[str]:
     """``Robot.from_config``: shapes, anchors against attachments, coincident anchors (with the
     Table 1 erratum hint), positive finite mass and gravity, an inertia a rigid body can have
@@ -90,25 +90,21 @@ def robot_builds(cfg: Config) -> Iterator[str]:
     yield from _refused(lambda: Robot.from_config(cfg["robot"]))
 
 
-@check("sweeps")
 def sweeps_build(cfg: Config) -> Iterator[str]:
     """``SweepParams.from_config``: bounds ordered ``[low, high]``, positive spacing."""
     yield from _refused(lambda: SweepParams.from_config(cfg["sweeps"]))
 
 
-@check("sim")
 def sim_builds(cfg: Config) -> Iterator[str]:
     """``SimParams.from_config``: e.g. the tendon time constant against the time step."""
     yield from _refused(lambda: SimParams.from_config(cfg["sim"]))
 
 
-@check("dataset")
 def dataset_builds(cfg: Config) -> Iterator[str]:
     """``DatasetParams.from_config``."""
     yield from _refused(lambda: DatasetParams.from_config(cfg["dataset"]))
 
 
-@check("robot", "control", "sim")
 def tracking_builds(cfg: Config) -> Iterator[str]:
     """``TrackingSetup.from_config``: the helix, the loop's gains and rates, the plant limits."""
     for line in _refused(lambda: TrackingSetup.from_config(cfg["robot"], cfg["control"],
@@ -117,7 +113,6 @@ def tracking_builds(cfg: Config) -> Iterator[str]:
         yield f"control.{line}" if line.startswith("helix.") else line
 
 
-@check("emulated", "seed")
 def emulated_builds(cfg: Config) -> Iterator[str]:
     """``Imperfections.from_config``."""
     yield from _refused(lambda: Imperfections.from_config(cfg["emulated"]["imperfections"],
@@ -147,7 +142,6 @@ def _planned(cfg: Config) -> SweepParams | None:
     return None if _axis_over_cap(cfg) else params
 
 
-@check("sweeps", "dataset")
 def sample_cap(cfg: Config) -> Iterator[str]:
     """The commanded sample count is at most ``dataset.max_samples``."""
     sweeps, cap = cfg["sweeps"], int(cfg["dataset"]["max_samples"])
@@ -163,7 +157,6 @@ def sample_cap(cfg: Config) -> Iterator[str]:
                f"than dataset.max_samples = {cap}; {fix}")
 
 
-@check("sweeps", "dataset")
 def split_fits_the_sweeps(cfg: Config) -> Iterator[str]:
     """``n_train + n_test`` is at most the commanded samples (the kept ones are checked at the
     merge, once they are settled)."""
@@ -175,7 +168,6 @@ def split_fits_the_sweeps(cfg: Config) -> Iterator[str]:
                "sweeps.spacing")
 
 
-@check("sweeps", "dataset")
 def shards_fit_the_layers(cfg: Config) -> Iterator[str]:
     """``dataset.shards`` is between 1 and the number of layers (a shard holds whole layers)."""
     params, shards = _planned(cfg), cfg["dataset"]["shards"]
@@ -185,7 +177,6 @@ def shards_fit_the_layers(cfg: Config) -> Iterator[str]:
                f"{params.n_sweeps}")
 
 
-@check("control", "sweeps")
 def helix_inside_sweeps(cfg: Config) -> Iterator[str]:
     """The desired path lies inside the commanded box of the sweeps (where the FK model is
     trained); tested at :data:`HELIX_SAMPLES` points of the path."""
@@ -208,7 +199,6 @@ def helix_inside_sweeps(cfg: Config) -> Iterator[str]:
                    f"or widen sweeps.{axis}")
 
 
-@check("statics")
 def clarabel_settings_exist(cfg: Config) -> Iterator[str]:
     """Every ``statics.clarabel`` key is a Clarabel setting (the solver would fail at job time)."""
     import clarabel
@@ -234,7 +224,6 @@ MAX_STEP_FALL_M = 1.0
 MAX_CONTROL_TICKS = 10_000_000
 
 
-@check("control", "sim")
 def control_rate_fits_the_time_step(cfg: Config) -> Iterator[str]:
     """One control period ``1 / control.rate`` is a whole number (>= 1) of ``sim.timestep``:
     the plant advances in whole steps (:meth:`cablefk.control.plant.MujocoPlant.advance`)."""
@@ -249,7 +238,6 @@ def control_rate_fits_the_time_step(cfg: Config) -> Iterator[str]:
                "sim.timestep")
 
 
-@check("robot", "sim")
 def time_step_and_gravity_can_settle(cfg: Config) -> Iterator[str]:
     """``sim.timestep`` at most :data:`MAX_TIMESTEP_S` and ``robot.gravity * timestep**2`` at
     most :data:`MAX_STEP_FALL_M`: beyond them the settler finds no equilibrium, and the job's
@@ -265,7 +253,6 @@ def time_step_and_gravity_can_settle(cfg: Config) -> Iterator[str]:
                "(m/s^2: 9.81 on Earth) or shorten sim.timestep")
 
 
-@check("benchmarks")
 def control_ticks_are_bounded(cfg: Config) -> Iterator[str]:
     """``benchmarks.control_ticks`` at most :data:`MAX_CONTROL_TICKS` (arrays of that many
     ticks are allocated; 1e23 would fail inside numpy)."""
@@ -275,7 +262,6 @@ def control_ticks_are_bounded(cfg: Config) -> Iterator[str]:
                "(the benchmark holds arrays of that length; a few thousand time the loop well)")
 
 
-@check("robot", "workspace")
 def shell_cable_exists(cfg: Config) -> Iterator[str]:
     """``workspace.shell_cable`` (1-based) names a cable of the robot."""
     n = len(cfg["robot"]["anchors"])
@@ -285,7 +271,6 @@ def shell_cable_exists(cfg: Config) -> Iterator[str]:
                f"use 1 to {n} (1-based, as in the paper)")
 
 
-@check("sweeps", "dataset", "learning_curves")
 def learning_curve_sizes_fit_the_split(cfg: Config) -> Iterator[str]:
     """Every ``learning_curves.sizes`` is at most the samples the sweeps command minus the test
     split (the curves train on train + spare kept samples; the kept ones are fewer still)."""
@@ -305,7 +290,6 @@ def _feature_count(kind: str, n_cables: int) -> int:
     return {"lengths": n_cables, "trilateration": 3}.get(kind, 3 + n_cables)
 
 
-@check("robot", "dataset", "lolimot")
 def split_can_fit_the_neurons(cfg: Config) -> Iterator[str]:
     """The training split holds at least ``neurons x (inputs + 1)`` samples for every model's
     neuron count (each local linear model has ``inputs + 1`` parameters); with fewer, a fit
@@ -326,7 +310,6 @@ def split_can_fit_the_neurons(cfg: Config) -> Iterator[str]:
             break
 
 
-@check("robot", "control")
 def min_length_allows_the_helix(cfg: Config) -> Iterator[str]:
     """``control.min_length`` is below every cable length of the helix at zero angles: else
     every tracking run stops at its first tick and the tracking tables have no rows."""
@@ -347,7 +330,6 @@ def min_length_allows_the_helix(cfg: Config) -> Iterator[str]:
                "tables would have no rows; lower control.min_length (m)")
 
 
-@check("robot", "sweeps")
 def sweeps_below_the_anchors(cfg: Config) -> Iterator[str]:
     """The highest sweep layer lies below the highest anchor by the attachment reach: a
     hanging EE's centre of mass cannot rest higher (with anchors at z = 0 below the sweep box
@@ -371,7 +353,6 @@ def sweeps_below_the_anchors(cfg: Config) -> Iterator[str]:
 MIN_SETTLE_TIME_S = 0.1
 
 
-@check("sim")
 def settle_budget_covers_a_swing(cfg: Config) -> Iterator[str]:
     """``sim.max_steps * sim.timestep`` at least :data:`MIN_SETTLE_TIME_S` of simulated time."""
     dt, steps = float(cfg["sim"]["timestep"]), int(cfg["sim"]["max_steps"])
@@ -381,7 +362,6 @@ def settle_budget_covers_a_swing(cfg: Config) -> Iterator[str]:
                "in that; use a step of a few ms (config.yaml: 0.004) or raise sim.max_steps")
 
 
-@check("robot")
 def inertia_fits_the_frame(cfg: Config) -> Iterator[str]:
     """The EE's radius of gyration ``sqrt(max(inertia) / mass)`` is no larger than the frame it
     hangs in (the largest distance between two anchors): an EE that does not fit its frame
@@ -397,3 +377,32 @@ def inertia_fits_the_frame(cfg: Config) -> Iterator[str]:
             yield (f"robot.mass, robot.inertia: the EE's radius of gyration sqrt(max inertia / "
                    f"mass) = {radius:.3g} m exceeds the anchor frame ({span:.3g} m across), so "
                    "the EE cannot fit in it; is the mass in kg and the inertia in kg m^2?")
+
+
+# The registered checks, in order. A table rather than ``@check`` decorators: mutmut (make
+# mutation) skips decorated functions, and these are the checks it must be able to mutate.
+for _sections, _fn in [
+    (("robot",), robot_builds),
+    (("sweeps",), sweeps_build),
+    (("sim",), sim_builds),
+    (("dataset",), dataset_builds),
+    (("robot", "control", "sim"), tracking_builds),
+    (("emulated", "seed"), emulated_builds),
+    (("sweeps", "dataset"), sample_cap),
+    (("sweeps", "dataset"), split_fits_the_sweeps),
+    (("sweeps", "dataset"), shards_fit_the_layers),
+    (("control", "sweeps"), helix_inside_sweeps),
+    (("statics",), clarabel_settings_exist),
+    (("control", "sim"), control_rate_fits_the_time_step),
+    (("robot", "sim"), time_step_and_gravity_can_settle),
+    (("benchmarks",), control_ticks_are_bounded),
+    (("robot", "workspace"), shell_cable_exists),
+    (("sweeps", "dataset", "learning_curves"), learning_curve_sizes_fit_the_split),
+    (("robot", "dataset", "lolimot"), split_can_fit_the_neurons),
+    (("robot", "control"), min_length_allows_the_helix),
+    (("robot", "sweeps"), sweeps_below_the_anchors),
+    (("sim",), settle_budget_covers_a_swing),
+    (("robot",), inertia_fits_the_frame),
+]:
+    check(*_sections)(_fn)
+del _sections, _fn

@@ -1,5 +1,8 @@
 """LoLiMoT: the local linear model tree of Nelles, as a scikit-learn regressor.
 
+It follows scikit-learn's estimator protocol without importing scikit-learn until its
+code runs (:mod:`cablefk.learn.estimator`): loading and querying a model stays fast.
+
 The model (docs/PAPER.md eqs. 7-11) is a sum of ``M`` local linear models (LLMs, "neurons")
 weighted by normalised Gaussian validity functions::
 
@@ -38,11 +41,11 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from sklearn.base import BaseEstimator, RegressorMixin
-from sklearn.utils.validation import check_is_fitted, validate_data
 from threadpoolctl import threadpool_limits
 
 from cablefk.learn import kernel as _kernel
+from cablefk.learn.estimator import RegressorBase, validate_data
+from cablefk.learn.estimator import check_is_fitted as _check_is_fitted
 
 FloatArray = NDArray[np.float64]
 
@@ -56,7 +59,7 @@ _CHUNK = 4096
 _TINY = 1e-280
 
 
-class LoLiMoTRegressor(RegressorMixin, BaseEstimator):
+class LoLiMoTRegressor(RegressorBase):
     """Local linear model tree (LoLiMoT) regressor, one output.
 
     Args:
@@ -243,11 +246,6 @@ class LoLiMoTRegressor(RegressorMixin, BaseEstimator):
         check_is_fitted(self)
         for m in range(1, self.n_neurons_ + 1):
             yield self.truncated(m).predict(X)
-
-    def __sklearn_tags__(self):
-        tags = super().__sklearn_tags__()
-        tags.input_tags.allow_nan = False
-        return tags
 
     # ---------------------------------------------------------------- storage
     def to_dict(self) -> dict[str, Any]:
@@ -701,3 +699,8 @@ class FusedLoLiMoT:
             w = np.exp(lm - lm.max(axis=1, keepdims=True))
             out[:, j] = np.sum(w * yl[:, sel], axis=1) / np.sum(w, axis=1)
         return out
+
+
+def check_is_fitted(model: LoLiMoTRegressor) -> None:
+    """Raise scikit-learn's ``NotFittedError`` unless ``model`` was fitted or loaded."""
+    _check_is_fitted(model, "n_neurons_")

@@ -35,7 +35,6 @@ from collections.abc import Mapping
 from typing import Any
 
 import clarabel
-import cvxpy as cp
 import numpy as np
 import scipy.sparse as sp
 from numpy.typing import ArrayLike, NDArray
@@ -51,8 +50,10 @@ OPTIMAL, INFEASIBLE, ERROR = "optimal", "infeasible", "error"
 
 _CLARABEL_OPTIMAL = {"Solved", "AlmostSolved"}
 _CLARABEL_INFEASIBLE = {"PrimalInfeasible", "AlmostPrimalInfeasible"}
-_CVXPY_STATUS = {cp.OPTIMAL: OPTIMAL, cp.OPTIMAL_INACCURATE: OPTIMAL,
-                 cp.INFEASIBLE: INFEASIBLE, cp.INFEASIBLE_INACCURATE: INFEASIBLE}
+# cvxpy's status strings ("optimal", ...), spelled out: cvxpy takes ~1 s to import, so it is
+# imported only where the cvxpy back-end builds its program (FixedOrientationSOCP._problem).
+_CVXPY_STATUS = {"optimal": OPTIMAL, "optimal_inaccurate": OPTIMAL,
+                 "infeasible": INFEASIBLE, "infeasible_inaccurate": INFEASIBLE}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -338,6 +339,8 @@ class FixedOrientationSOCP(_SOCPBase):
     def _problem(self, k: int) -> tuple:
         """The compiled problem for ``k`` stacked samples: (problem, C, P, L, constraint)."""
         if k not in self._problems:
+            import cvxpy as cp
+
             n = self.robot.n_cables
             c = cp.Variable((3, k))
             centres = cp.Parameter((3, n * k))
@@ -352,6 +355,8 @@ class FixedOrientationSOCP(_SOCPBase):
     def _solve_block(self, centres: FloatArray, lengths: FloatArray) -> tuple:
         k, n = lengths.shape
         problem, c, p_par, l_par, cone = self._problem(k)
+        import cvxpy as cp  # already loaded by _problem: a dictionary look-up
+
         p_par.value = centres.reshape(k * n, 3).T
         l_par.value = lengths.reshape(-1)
         try:
