@@ -225,3 +225,120 @@ def test_dataset_params_refuse_a_boolean_count():
     with pytest.raises(ValueError, match=r"dataset.n_train: must be a positive integer, got "
                                          r"True"):
         shards.DatasetParams(shards=1, n_train=True, n_test=1)
+
+
+def test_a_yaml_syntax_error_names_the_file_the_line_and_the_problem(tmp_path):
+    """read_yaml's contract: "a YAML syntax error names the file and the line too"."""
+    path = tmp_path / "mine.yaml"
+    path.write_text("robot:\n  mass: 0.2\n  anchors: [[1, 2, 3]\nseed: 1\n")
+    with pytest.raises(ConfigError) as err:
+        check_config_files([path])
+    # PyYAML marks the problem where it found it: line 4, where the list should have closed.
+    assert str(err.value).splitlines()[0] == (
+        f"{path}:4: not valid YAML (expected ',' or ']', but got '<scalar>')")
+    assert "problem_mark" not in str(err.value) and "Traceback" not in str(err.value)
+
+
+def test_a_binary_or_unreadable_config_file_is_named(tmp_path):
+    binary = tmp_path / "model.yaml"
+    binary.write_bytes(b"robot:\n  mass: 0.2 # \xe9\xff\xfe\n")
+    with pytest.raises(ConfigError, match=r"model\.yaml: not a text file"):
+        check_config_files([binary])
+    with pytest.raises(ConfigError, match=r"is a directory, not a config file"):
+        check_config_files([tmp_path])
+    utf8 = tmp_path / "accents.yaml"
+    utf8.write_text("# réglage d'un robot, 0.2 kg\nseed: 1\n", encoding="utf-8")
+    assert cfgmod.read_config_file(utf8) == {"seed": 1}
+
+
+def _documented_data_digest(df: pd.DataFrame) -> str:
+    """data_digest written out from its docstring: column names in order, the row count,
+    then each column (numbers and booleans as little-endian bytes after their kind, anything
+    else as UTF-8 text after b"s")."""
+    import hashlib
+
+    h = hashlib.sha256(json.dumps([str(c) for c in df.columns]).encode())
+    h.update(str(len(df)).encode())
+    for name in df.columns:
+        v = df[name].to_numpy()
+        if v.dtype.kind in "biuf":
+            h.update(v.dtype.kind.encode() + v.astype(v.dtype.newbyteorder("<")).tobytes())
+        else:
+            h.update(b"s" + "\0".join(str(x) for x in v.tolist()).encode())
+    return h.hexdigest()
+
+
+def test_data_digest_is_the_documented_hash_of_names_count_and_values():
+    """Shards on disk carry this digest: a change of recipe would make every stored shard
+    "damaged", so the recipe itself is the contract (and a big-endian column hashes as its
+    little-endian bytes, the same on any CPU)."""
+    df = pd.DataFrame({"l1": np.array([0.5, 1.25, -3.0]), "ok": [True, False, True],
+                       "n": np.array([3, 1, 2], dtype=np.int64),
+                       "be": np.array([1.0, 2.0, 3.0], dtype=">f8"), "status": ["a", "b", "c"]})
+    assert shards.data_digest(df) == _documented_data_digest(df)
+    little = df.assign(be=df["be"].astype("<f8"))
+    assert shards.data_digest(little) == shards.data_digest(df)
+    changed = [df.rename(columns={"n": "m"}), df.iloc[:2], df.assign(status=["a", "b", "d"]),
+               df.assign(ok=[True, True, True]), df[["ok", "l1", "n", "be", "status"]],
+               df.assign(n=df["n"].astype(np.int32))]
+    digests = {shards.data_digest(d) for d in changed}
+    assert len(digests) == len(changed) and shards.data_digest(df) not in digests
+
+
+def test_config_digest_is_the_documented_hash_of_robot_sweeps_and_sim():
+    import hashlib
+
+    cfg = load_repo_config()
+    text = json.dumps({"robot": cfg["robot"], "sweeps": cfg["sweeps"], "sim": cfg["sim"]},
+                      sort_keys=True)
+    assert shards.config_digest(cfg["robot"], cfg["sweeps"], cfg["sim"]) == \
+        hashlib.sha256(text.encode()).hexdigest()
+    # Each section is in it under its own name: swapping two sections changes it.
+    assert shards.config_digest(cfg["sweeps"], cfg["robot"], cfg["sim"]) != \
+        shards.config_digest(cfg["robot"], cfg["sweeps"], cfg["sim"])
+
+
+@pytest.mark.parametrize("meta, says", [
+    ({}, "has no 'cablefk.shard' record (written by an older version or another program); "
+         "delete it and rerun"),
+    ({"cablefk.shard": "{"}, "malformed 'cablefk.shard' record (JSONDecodeError("),
+    ({"cablefk.shard": json.dumps({"shard": 0, "shards": 1, "sweeps": [0],
+                                   "config_sha256": "0" * 64, "data_sha256": ""})},
+     "its 'cablefk.shard' record has no data digest; delete it and rerun"),
+])
+def test_a_bad_shard_record_says_what_is_wrong_and_what_to_do(meta, says):
+    with pytest.raises(ValueError) as err:
+        shards.ShardRecord.from_metadata(meta, "results/dataset/shard_003.parquet")
+    message = str(err.value)
+    assert message.startswith("shard results/dataset/shard_003.parquet: " + says)
+    assert message.endswith("delete it and rerun")
+
+
+def test_every_refused_shard_set_says_what_it_holds_what_was_expected_and_the_fix(tmp_path):
+    """check_shards' messages, whole: the file, what it holds, what was expected (digests
+    as their first 12 hex digits), and the fix."""
+    fix = "; delete it and rerun the workflow"
+    path = shard_file(tmp_path, 0, 1, 2)
+    df, rec = shards.read_shard(path)
+    other = shards.config_digest({"mass": 0.7}, {"x": [0, 1]}, {"timestep": 0.004})
+    edited = df.assign(z=df["z"] + 1e-3)
+    cases = [
+        ([(str(path), edited, rec)], DIGEST, 2, 4,
+         f"shard {path}: its rows changed after it was written (data digest "
+         f"{shards.data_digest(edited)[:12]} != {rec.data_sha256[:12]} of its record: a "
+         f"flipped bit or an edit){fix}"),
+        ([(str(path), df, rec)], other, 2, 4,
+         f"shard {path}: made from another config (robot, sweeps or sim differ: digest "
+         f"{DIGEST[:12]} != {other[:12]}){fix}"),
+        ([(str(path), df, rec)], DIGEST, 3, 4,
+         f"shard {path}: holds shard 0 of 1 (sweeps [0, 1]), expected shard 0 of 1 (sweeps "
+         f"[0, 1, 2]){fix}"),
+        ([(str(path), df, rec)], DIGEST, 2, 5,
+         f"shard {path}: rows per sweep {{0: 4, 1: 4}} do not match its record (sweeps "
+         f"[0, 1], 5 rows each){fix}"),
+    ]
+    for found, digest, n_sweeps, per, message in cases:
+        with pytest.raises(ValueError) as err:
+            shards.check_shards(found, digest, n_sweeps, per)
+        assert str(err.value) == message
+    shards.check_shards([(str(path), df, rec)], DIGEST, 2, 4)  # and the good set passes

@@ -95,3 +95,65 @@ def test_control_rate_against_the_time_step(rate, ok):
     else:
         with pytest.raises(ConfigError, match="control.rate"):
             check_config(cfg)
+
+
+def _rate_problems(rate: float, dt: float) -> list[str]:
+    from cablefk import checks
+
+    return list(checks.control_rate_fits_the_time_step(
+        {"control": {"rate": rate}, "sim": {"timestep": dt}}))
+
+
+def test_a_control_rate_off_the_time_step_is_refused_with_rates_that_fit():
+    assert _rate_problems(333.0, 0.004) == [
+        "control.rate: 333 Hz gives a control period of 3.003 ms, not a whole number of "
+        "sim.timestep = 4 ms steps; the plant advances in whole steps: choose a rate of "
+        "1 / (k x timestep), e.g. [250.0, 125.0, 50.0, 25.0] Hz, or change sim.timestep"]
+    # The suggestions are 1 / (k dt) for k = 1, 2, 5, 10, up to 1 MHz inclusive.
+    assert "e.g. [1000000.0, 400000.0, 200000.0] Hz" in _rate_problems(3e5, 5e-7)[0]
+
+
+@pytest.mark.parametrize("period, error, ok", [
+    (0.5, 0.9e-9, True), (0.5, 1.1e-9, False),      # below 1 s: 1e-9 s of slack
+    (1.5, 1.4e-9, True), (1.5, 1.6e-9, False),      # above: 1e-9 of the period
+    (3.0, 2.9e-9, True), (3.0, 3.1e-9, False)])
+def test_the_rate_check_allows_rounding_of_one_part_in_a_billion(period, error, ok):
+    assert (_rate_problems(1.0 / (period + error), 0.004) == []) is ok
+
+
+def _helix_problems(**helix) -> list[str]:
+    from cablefk import checks
+
+    spec = {"coefficient": 0.0625, "t_start": 0.0, "t_end": 2.0, "offset": [0.0, 0.0, 0.125],
+            "duration": 20.0, "time_law": "linear", **helix}
+    sweeps = {"x": [-0.5, 0.5], "y": [-0.5, 0.5], "z": [0.125, 0.25],
+              "spacing": [0.005, 0.005, 0.01], "line_axis": "y"}
+    return list(checks.helix_inside_sweeps({"control": {"helix": spec}, "sweeps": sweeps}))
+
+
+def test_a_helix_touching_the_sweeps_is_inside_and_one_leaving_them_is_named_where():
+    """z = c t + z0 runs from exactly 0.125 to exactly 0.25 m: the sweeps' own bounds."""
+    assert _helix_problems() == []
+    late = _helix_problems(t_end=2.0 + 1 / 2048)  # leaves only at the very end
+    assert late == ["control.helix: the path leaves the sweeps at t = 2 rad: z = 0.25 m "
+                    "outside sweeps.z = [0.125, 0.25] (the FK model knows only the sweeps); "
+                    "change control.helix.t_end, coefficient or offset, or widen sweeps.z"]
+    early = _helix_problems(offset=[0.0, 0.0, 0.1240234375])  # below from t = 0 to 0.016
+    assert early[0].startswith("control.helix: the path leaves the sweeps at t = 0 rad: "
+                               "z = 0.124 m outside sweeps.z")
+
+
+def test_a_helix_is_tested_finely_enough_to_see_it_graze_the_sweeps():
+    """y = c t cos t peaks inside the path (t = 0.86 rad): a bound 0.1 um below that peak is
+    left between the samples of a coarse grid (50 points: 0.65 um below the peak) but not
+    between HELIX_SAMPLES points (at most 0.02 um below)."""
+    t = np.linspace(0.84, 0.88, 400_001)
+    peak = float(np.max(0.0625 * t * np.cos(t)))
+    from cablefk import checks
+
+    spec = {"coefficient": 0.0625, "t_start": 0.0, "t_end": 2.0, "offset": [0.0, 0.0, 0.125],
+            "duration": 20.0, "time_law": "linear"}
+    sweeps = {"x": [-0.5, 0.5], "y": [-0.5, peak - 1e-7], "z": [0.125, 0.25],
+              "spacing": [0.005, 0.005, 0.01], "line_axis": "y"}
+    problems = list(checks.helix_inside_sweeps({"control": {"helix": spec}, "sweeps": sweeps}))
+    assert len(problems) == 1 and "y = 0.03507 m outside sweeps.y" in problems[0]

@@ -95,3 +95,28 @@ def test_the_split_takes_exactly_the_kept_samples_it_needs():
     with pytest.raises(ValueError, match="only 7 kept samples"):
         shards.assign_split(frame, shards.DatasetParams(shards=1, n_train=5, n_test=3), seed=1,
                             angle_limit_deg=45.0)
+
+
+def test_the_columns_have_the_dataset_dtypes_whatever_the_result_holds():
+    """A shard's columns carry the dataset's dtypes (bool flags, int64 counts, float64
+    residuals, text status) even when the settle result hands back plain lists, as a
+    stand-in settler or an older result may: the shard digests and the merge depend on them."""
+    robot = ROBOTS["paper"]()
+    m, n = 4, robot.n_cables
+    rng = np.random.default_rng(1)
+    res = SimpleNamespace(pose=rng.normal(size=(m, 6)), taut=(rng.random((m, n)) < 0.5).tolist(),
+                          tension=rng.random((m, n)), converged=[1, 0, 1, 1],
+                          residual=[0, 1, 0, 2], neutral=[0, 0, 1, 0], steps=[7.0, 8.0, 9.0, 1.0],
+                          status=[1, 2, 3, 4])
+    frame = shards._frame(robot, rng.random((m, n)), rng.random((m, 3)), [2.0, 2.0, 3.0, 3.0],
+                          res)
+    dtypes = {c: frame[c].dtype for c in ("converged", "neutral", "residual", "steps", "sweep",
+                                          "n_taut")}
+    assert dtypes == {"converged": np.dtype(bool), "neutral": np.dtype(bool),
+                      "residual": np.dtype(np.float64), "steps": np.dtype(np.int64),
+                      "sweep": np.dtype(np.int64), "n_taut": np.dtype(np.int64)}
+    assert frame["status"].tolist() == ["1", "2", "3", "4"]
+    assert frame["converged"].tolist() == [True, False, True, True]
+    assert list(frame.columns) == dataset.columns(n)
+    assert shards.shard_sweeps(10, 3, 1).dtype == np.int64
+    assert shards.shard_sweeps(np.int32(10), 3, 0).dtype == np.int64

@@ -10,6 +10,7 @@ length set with two all-taut minima 2.66 mm apart in height (tests/test_statics_
 from __future__ import annotations
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from cablefk.physics import statics, uniqueness
@@ -226,3 +227,98 @@ def test_random_poses_inside_keep_every_cable_within_its_length():
     with pytest.raises(ValueError, match=r"^lengths: only 0 of 2 random orientations"):
         uniqueness.random_poses_inside(robot, np.full(4, 0.01), 2, np.random.default_rng(0),
                                        0.5, max_tries=2)
+
+
+class _NeverCalled:
+    """A settler that must not be asked: lengths without an equilibrium release nothing."""
+
+    def settle(self, *args, **kwargs):
+        raise AssertionError("released an EE that has no equilibrium")
+
+
+def test_a_length_set_without_an_equilibrium_gives_an_empty_row_not_a_crash():
+    """1 cm cables cannot reach the EE: the row says infeasible, counts nothing and leaves
+    every measured quantity NaN (the study used to raise IndexError on such a set)."""
+    robot = uneven_robot()
+    row = uniqueness.study_length_set(robot, np.full(robot.n_cables, 0.01),
+                                      np.random.SeedSequence(1),
+                                      uniqueness.UniquenessSettings(starts=4, releases=3),
+                                      statics.StaticsParams(), settler=_NeverCalled())
+    assert row["status"] == statics.INFEASIBLE
+    counts = ["n_converged", "n_local_minima", "n_minima_in_workspace", "n_taut",
+              "n_tied_lowest", "n_releases", "n_release_converged", "n_release_at_lowest",
+              "n_release_at_lowest_position", "n_release_at_other_minimum",
+              "n_release_near_match_tol"]
+    assert {k: row[k] for k in counts} == dict.fromkeys(counts, 0)
+    assert row["unique_lowest"] is False and row["lowest_in_workspace"] is False
+    assert row["lowest_position_unique"] is False and row["basin_share_lowest"] == 0.0
+    measured = ["x", "y", "z", "alpha", "beta", "gamma", "height_gap_m", "wrench_residual_n",
+                "shell_lowest_gap_m", "shell_lowest_distance_m", "release_max_distance_m",
+                "release_max_com_distance_m"]
+    assert all(np.isnan(row[k]) for k in measured), {k: row[k] for k in measured}
+
+
+class _RestAtTheLowest:
+    """A picklable settler factory's product: rests at the multi-start's lowest pose."""
+
+    def __init__(self, robot):
+        self.robot = robot
+
+    def settle(self, lengths, initial_pose=None):
+        pose = statics.lowest_equilibrium(self.robot, lengths, starts=2, seed=0).pose
+        return type("Rest", (), {"pose": pose, "converged": True})()
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+def test_the_study_table_is_one_study_row_per_set_with_its_child_seed(workers):
+    """uniqueness_study's contract: one row per length set, ``set_id`` in input order, the
+    lengths ``l1..ln`` after it, then the row of :func:`study_length_set` for that set and
+    its own child seed, with the settler the factory builds (in each worker process)."""
+    robot = uneven_robot()
+    lengths = robot.ik(np.array([[0.0, 0.05, 0.1, 0, 0, 0], [0.03, -0.08, 0.06, 0.1, 0, 0],
+                                 [-0.05, 0.1, 0.12, 0, 0.1, 0]]))
+    lengths = np.vstack([lengths, np.full(robot.n_cables, 0.01)])  # and one infeasible set
+    cfg = uniqueness.UniquenessSettings(starts=4, releases=2)
+    params = statics.StaticsParams()
+    table = uniqueness.uniqueness_study(robot, lengths, np.random.SeedSequence(5), cfg, params,
+                                        _RestAtTheLowest, workers=workers)
+    names = [f"l{i + 1}" for i in range(robot.n_cables)]
+    assert list(table.columns[:1 + robot.n_cables]) == ["set_id", *names]
+    assert table["set_id"].tolist() == list(range(len(lengths)))
+    np.testing.assert_array_equal(table[names].to_numpy(), lengths)
+    children = np.random.SeedSequence(5).spawn(len(lengths))
+    for i, (row_lengths, child) in enumerate(zip(lengths, children, strict=True)):
+        expected = uniqueness.study_length_set(robot, row_lengths, child, cfg, params,
+                                               _RestAtTheLowest(robot))
+        got = table.iloc[i].drop(["set_id", *names]).to_dict()
+        assert list(got) == list(expected)
+        pd.testing.assert_series_equal(pd.Series(got, dtype=object),
+                                       pd.Series(expected, dtype=object), check_exact=True,
+                                       check_names=False)
+    assert table["n_release_at_lowest"].tolist() == [2, 2, 2, 0]
+    with pytest.raises(ValueError, match=r"^length_sets"):
+        uniqueness.uniqueness_study(robot, -lengths, np.random.SeedSequence(5), cfg, params,
+                                    None)
+
+
+def test_the_summary_rows_are_those_of_the_committed_tables():
+    """`make verify` compares ``id`` and ``quantity`` exactly with the committed tables: the
+    summary of any study must give the smoke reference's rows, in order (the wording of a
+    row, and the factor of the match margin in it, is part of the table)."""
+    from pathlib import Path
+
+    reference = pd.read_csv(Path(__file__).parent / "data" / "smoke_reference" / "reports"
+                            / "uniqueness.csv")
+    robot = uneven_robot()
+    lengths = robot.ik(np.array([[0.0, 0.05, 0.1, 0, 0, 0], [0.03, -0.08, 0.06, 0.1, 0, 0]]))
+    cfg = uniqueness.UniquenessSettings(starts=4, releases=1, match_margin=2.0)
+    table = uniqueness.uniqueness_study(robot, lengths, np.random.SeedSequence(5), cfg,
+                                        statics.StaticsParams(), _RestAtTheLowest)
+    summary = uniqueness.summarise_uniqueness(table, cfg)
+    assert summary["id"].tolist() == reference["id"].tolist()
+    assert summary["quantity"].tolist() == reference["quantity"].tolist()
+    wider = uniqueness.summarise_uniqueness(
+        table, uniqueness.UniquenessSettings(starts=4, releases=1, match_margin=3.0))
+    near = wider.set_index("id").loc["releases_near_match_tol", "quantity"]
+    assert near == ("releases at rest within a factor 3 of the match tolerance of a minimum "
+                    "(near-ties)")

@@ -132,7 +132,9 @@ def study_length_set(robot: Robot, lengths: ArrayLike, seed: np.random.SeedSeque
     # minima sorts first is floating-point noise (another CPU sorts them the other way).
     row["basin_share_lowest"] = (float(eq.minima_counts[tied].sum()) / eq.n_converged
                                  if eq.n_converged else 0.0)
-    spread = np.linalg.norm(eq.minima[tied, :3] - eq.minima[0, :3], axis=1)
+    # No minimum (infeasible or failed lengths): no spread, and no unique position.
+    spread = np.linalg.norm(eq.minima[tied, :3] - eq.minima[0, :3], axis=1) \
+        if eq.n_local_minima else np.zeros(0)
     row["lowest_position_unique"] = bool(eq.n_local_minima) and bool(
         np.all(spread < params.minima_tol))
     row["n_tied_lowest"] = int(tied.sum())
