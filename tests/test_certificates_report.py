@@ -78,3 +78,17 @@ def test_agreement_counts_each_pair_of_verdicts():
     assert "agree in 2" in notes[0] and notes[-1].endswith(": 0.")
     below = sets.assign(z=[-0.1, -0.2, -0.31])
     assert certificates.uniqueness_notes(below, certs, CertifyParams())[-1].endswith(": 1.")
+
+
+def test_only_certified_or_tied_answers_count_at_the_root_or_in_the_tree():
+    """An infeasible or uncertified sample decided at one node is not "certified or tied at
+    the root relaxation"; the shares are of every sample."""
+    certs = [cert("certified", -0.1, -0.1, nodes=1), cert("tied", -0.1, -0.1, nodes=1),
+             cert("infeasible", np.nan, np.nan, nodes=1),
+             cert("uncertified", -0.2, -0.1, nodes=1), cert("uncertified", -0.2, -0.1, nodes=9)]
+    table = certificates.sample_table([1, 2, 3, 4, 5], certs, np.full(5, -0.1), CertifyParams())
+    summary = certificates.summary(table).set_index("quantity")
+    assert summary.loc["certified or tied at the root relaxation", "count"] == 2
+    assert summary.loc["certified or tied at the root relaxation", "share_pct"] == 40.0
+    assert summary.loc["needed branch and bound", "count"] == 0
+    assert summary.loc["gap max", "count"] == 2

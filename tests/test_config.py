@@ -213,3 +213,42 @@ def test_robot_refuses_an_inertia_no_rigid_body_has():
         Robot.from_config(cfg)
     cfg["inertia"] = [0.1, 0.2, 0.3]  # a flat plate: equality is a rigid body
     assert Robot.from_config(cfg).inertia.tolist() == [0.1, 0.2, 0.3]
+
+
+def _mass_hint(overrides) -> str:
+    from cablefk.model import config as cfgmod
+
+    cfg = load_repo_config()
+    cfg["robot"]["mass"] = "1e-10"
+    (line,) = cfgmod.problems(cfg, overrides=overrides)
+    return line
+
+
+NESTED = "Snakemake reads the values inside a nested --config override"
+
+
+@pytest.mark.parametrize("overrides, nested", [
+    ({"robot": {"mass": "1e-10"}}, True),                 # --config "robot={mass: 1e-10}"
+    ({"robot": {"mass": "1e-10", "x": {"y": 1}}}, True),
+    ({"robot": "{mass: 1e-10}"}, False),                   # the section itself as text
+    ({"robot.mass": "1e-10"}, False), ({"sim": {"mass": "1e-10"}}, False),
+    ({"robot": {"inertia": [1, 2, 3]}}, False), (None, False), ({}, False)])
+def test_the_nested_override_hint_is_given_only_for_a_value_inside_a_nested_override(
+        overrides, nested):
+    """A string where a number belongs gets the nested---config hint only when that very key
+    came from a ``--config "section={key: value}"`` override (two levels deep); otherwise
+    the YAML-exponent hint."""
+    line = _mass_hint(overrides)
+    assert (NESTED in line) is nested, line
+    if not nested:
+        assert line.endswith("YAML reads 1e-10 as a string: write the number with a decimal "
+                             "point and a signed exponent (e.g. 1.0e-10 for 1e-10)")
+
+
+def test_a_top_level_value_given_as_text_is_not_a_nested_override():
+    from cablefk.model import config as cfgmod
+
+    cfg = load_repo_config()
+    cfg["seed"] = "3"
+    (line,) = cfgmod.problems(cfg, overrides={"seed": "3"})
+    assert line.startswith("seed: '3' is not of type 'integer'") and NESTED not in line

@@ -157,3 +157,46 @@ def test_a_helix_is_tested_finely_enough_to_see_it_graze_the_sweeps():
               "spacing": [0.005, 0.005, 0.01], "line_axis": "y"}
     problems = list(checks.helix_inside_sweeps({"control": {"helix": spec}, "sweeps": sweeps}))
     assert len(problems) == 1 and "y = 0.03507 m outside sweeps.y" in problems[0]
+
+
+def test_the_sweeps_are_judged_against_the_highest_anchor():
+    """Anchors at uneven heights: only the highest anchor, plus the attachment reach, bounds
+    where a hanging EE can rest."""
+    from cablefk import checks
+
+    cfg = load_repo_config()
+    anchors = [list(map(float, a)) for a in cfg["robot"]["anchors"]]
+    anchors[0][2] = 0.10  # one anchor lowered by 16 cm: the others stay at 0.26 m
+    robot_cfg = {**cfg["robot"], "anchors": anchors}
+    inside = {"robot": robot_cfg, "sweeps": {**cfg["sweeps"], "z": [-0.04, 0.22]}}
+    assert list(checks.sweeps_below_the_anchors(inside)) == []
+    reach = float(np.linalg.norm(np.asarray(cfg["robot"]["attachments"], float), axis=1).max())
+    above = {"robot": robot_cfg, "sweeps": {**cfg["sweeps"], "z": [-0.04, 0.26 + reach]}}
+    (problem,) = checks.sweeps_below_the_anchors(above)
+    assert problem.startswith(f"sweeps.z: the highest layer, z = {0.26 + reach:g} m, is not "
+                              "below the anchors (robot.anchors: highest z 0.26 m, plus ")
+
+
+def test_the_neuron_caps_are_judged_against_the_samples_that_fit():
+    """lolimot.max_neurons fits on n_train minus the validation part: a cap that n_train
+    alone would allow but the fitting part does not is refused."""
+    from cablefk import checks
+
+    cfg = load_repo_config()
+    n = len(cfg["robot"]["anchors"])
+    n_train, frac = 1000, 0.25
+    n_fit = n_train - round(frac * n_train)  # 750
+    cap = n_fit // (n + 1) + 1  # 151 neurons x 5 parameters = 755 > 750, but <= 1000
+    lo = {**cfg["lolimot"], "validation_fraction": frac, "max_neurons": cap,
+          "improved_max_neurons": 1, "paper_neurons": dict.fromkeys(cfg["lolimot"]
+                                                                    ["paper_neurons"], 1)}
+    problems = list(checks.split_can_fit_the_neurons(
+        {"lolimot": lo, "robot": cfg["robot"], "dataset": {**cfg["dataset"], "n_train": n_train}}))
+    assert problems == [f"lolimot.max_neurons: {cap} neurons of {n + 1} parameters each need at "
+                        f"least {cap * (n + 1)} training samples, but dataset.n_train = "
+                        f"{n_train} gives {n_fit}; raise dataset.n_train or lower "
+                        "lolimot.max_neurons"]
+    lo["max_neurons"] = cap - 1
+    assert list(checks.split_can_fit_the_neurons(
+        {"lolimot": lo, "robot": cfg["robot"], "dataset": {**cfg["dataset"], "n_train": n_train}}
+    )) == []

@@ -38,3 +38,28 @@ def test_wrong_length_count_is_named_with_the_expected_shape():
     """One sample at a time: a batch of lengths is refused with the shape it should have."""
     with pytest.raises(ValueError, match=r"^lengths: expected shape \(4,\), got \(2, 4\)$"):
         statics.lowest_equilibrium(paper_robot(), [[0.3] * 4] * 2)
+
+
+@pytest.mark.parametrize("name", ["paper", "three_cable", "uneven"])
+def test_wrench_residual_is_the_norm_of_its_documented_wrench(name):
+    """wrench_residual's docstring, written out: the norm of sum_i T_i [u_i; (R b_i) x u_i]
+    minus the weight, moments about the COM; random poses and tensions of each robot."""
+    from cablefk.model.robot import rotation
+
+    from .conftest import ROBOTS
+
+    robot = ROBOTS[name]()
+    rng = np.random.default_rng(4)
+    for _ in range(20):
+        pose = np.r_[rng.uniform(-0.05, 0.05, 2), rng.uniform(0.0, 0.1), rng.uniform(-0.4, 0.4, 3)]
+        tension = rng.uniform(0.0, 3.0, robot.n_cables)
+        R = rotation(pose[3:])
+        force, moment = np.zeros(3), np.zeros(3)
+        for a, b, t in zip(robot.anchors, robot.attachments, tension, strict=True):
+            arm = R @ b
+            u = (a - pose[:3] - arm) / np.linalg.norm(a - pose[:3] - arm)
+            force += t * u
+            moment += t * np.cross(arm, u)
+        force[2] -= robot.weight
+        expected = np.sqrt(force @ force + moment @ moment)
+        assert statics.wrench_residual(robot, pose, tension) == pytest.approx(expected, rel=1e-12)

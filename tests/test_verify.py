@@ -537,3 +537,19 @@ def test_every_missing_or_extra_row_and_column_is_listed_with_its_reason(spec):
         D("d", "-", "absent", "present", "row must exist"),
         D("e", "-", "present", "absent", "no extra rows"),
         D("f", "-", "present", "absent", "no extra rows")], key=str)
+
+
+def test_a_files_own_unit_tolerance_comes_before_the_global_one():
+    """tolerances.yaml: `units` under a file give tolerances "for this file only", ahead of
+    the global units (offmanifold.csv is written in 0.1 um steps: 2e-4 mm, not 1e-4)."""
+    spec = verify.load_spec(SPEC_PATH)
+    own = spec.file_spec("reports/offmanifold.csv")
+    assert spec.tolerance(own, "mae_mm", "x", None) == verify.Tolerance(rtol=1e-5, atol=2e-4)
+    assert spec.tolerance(verify.FileSpec(), "mae_mm", "x", None) == \
+        verify.Tolerance(rtol=1e-5, atol=1e-4)
+    assert spec.tolerance(own, "error", "x", "mm") == verify.Tolerance(rtol=1e-5, atol=2e-4)
+    ours = pd.DataFrame({"selection": ["a"], "inputs": ["L"], "output": ["x"],
+                         "mae_mm": [1.00015]})
+    committed = ours.assign(mae_mm=[1.0])
+    assert verify.compare_tables(ours, committed, "reports/offmanifold.csv", spec) == []
+    assert verify.compare_tables(ours, committed, "reports/other.csv", spec) != []
