@@ -114,7 +114,15 @@ def _start_run(name: str, factory) -> object:
             _POOL = ThreadPoolExecutor(max_workers=len(_smoke_runners()),
                                        thread_name_prefix="smoke")
         workdir = factory.mktemp(name)
-        _RUNS[name] = _POOL.submit(_smoke_runners()[name], workdir)
+        def _timed(name=name, workdir=workdir):
+            import time as _t
+            with open("/tmp/prof/tl.txt", "a") as fh:
+                fh.write(f"{_t.time():.1f} start {name}\n")
+            out = _smoke_runners()[name](workdir)
+            with open("/tmp/prof/tl.txt", "a") as fh:
+                fh.write(f"{_t.time():.1f} end {name}\n")
+            return out
+        _RUNS[name] = _POOL.submit(_timed)
     return _RUNS[name]
 
 
@@ -141,10 +149,13 @@ def pytest_sessionstart(session):
 
 
 def pytest_collection_modifyitems(session, config, items):
-    """Tests that read a smoke run go last, in their collected order: the unit tests then
-    keep a core busy while the runs build, instead of a smoke test blocking them early."""
-    smoke = set(_smoke_runners()) | {"smoke_layout"}
-    items.sort(key=lambda item: bool(smoke & set(getattr(item, "fixturenames", ()))))
+    """Tests that read a smoke run go last, grouped by the run they wait for, in the order
+    the runs finish; the unit tests keep a core busy meanwhile instead of a smoke test
+    blocking them early."""
+    rank = {"smoke_run": 1, "smoke_layout": 1, "smoke_cluster_run": 2, "smoke_3cable_run": 3,
+            "smoke_perturbed_run": 4}  # the order the runs finish in (tests/test_pipeline.py)
+    items.sort(key=lambda item: max((rank.get(f, 0) for f in getattr(item, "fixturenames", ())),
+                                    default=0))
 
 
 def pytest_collection_finish(session):

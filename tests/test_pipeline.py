@@ -46,15 +46,22 @@ def snakemake_cmd(workdir: Path, *extra: str, configs: tuple[Path, ...] = (SMOKE
             "--quiet", "rules", *extra]
 
 
+#: Scheduling priority (nice) of the smoke runs that few, quick tests read (the 3-cable run
+#: and the perturbation rerun): the local run and the cluster rerun, whose tests take longer,
+#: get the cores first, so those tests overlap the other runs instead of trailing them.
+BACKGROUND_NICE = 5
+
+
 def run_pipeline(workdir: Path, *extra: str, timeout: float = 1800,
                  configs: tuple[Path, ...] = (SMOKE,), env: dict | None = None,
-                 targets: tuple[str, ...] = ()) -> None:
+                 targets: tuple[str, ...] = (), nice: int = 0) -> None:
     """Build the smoke pipeline in ``workdir`` (``extra``: more snakemake arguments;
     ``targets``: what to build, every target by default; ``env``: more environment variables
-    for snakemake and its jobs). The timeout allows for the four smoke runs of `make test`
-    sharing 2 cores (tests/conftest.py)."""
+    for snakemake and its jobs; ``nice``: added to their scheduling niceness). The timeout
+    allows for the four smoke runs of `make test` sharing 2 cores (tests/conftest.py)."""
     workdir.mkdir(parents=True, exist_ok=True)
-    proc = subprocess.run(snakemake_cmd(workdir, *extra, configs=configs, targets=targets),
+    cmd = snakemake_cmd(workdir, *extra, configs=configs, targets=targets)
+    proc = subprocess.run(["nice", "-n", str(nice), *cmd] if nice else cmd,
                           cwd=workdir, capture_output=True, text=True, timeout=timeout,
                           env=None if env is None else {**os.environ, **env})
     assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-5000:]
@@ -148,9 +155,11 @@ def local_run(workdir: Path) -> Path:
 
 
 #: The cluster-generic executor, each job a process of its own started from its job script
-#: (``bash`` stands in for the batch system's submit command), as on a cluster.
+#: (``bash`` stands in for the batch system's submit command), as on a cluster. Status checks
+#: every second, not Snakemake's default 10 s: a real batch system needs the pause, but here
+#: each link of the DAG's chains waited up to 10 s for it (the run took ~2 min longer).
 CLUSTER = ("--executor", "cluster-generic", "--cluster-generic-submit-cmd", "bash",
-           "--jobs", "2")
+           "--jobs", "2", "--seconds-between-status-checks", "1")
 
 
 def compared_tables(workdir: Path, configs: tuple[Path, ...] = (SMOKE,)) -> list[str]:
@@ -199,7 +208,7 @@ def test_cluster_executor_after_interrupt_gives_the_same_bytes(smoke_run, smoke_
 
 def three_cable_run(workdir: Path) -> Path:
     """Every target on a 3-cable robot (fixture ``smoke_3cable_run``)."""
-    run_pipeline(workdir, configs=(SMOKE, SMOKE_3CABLE))
+    run_pipeline(workdir, configs=(SMOKE, SMOKE_3CABLE), nice=BACKGROUND_NICE)
     return workdir
 
 
@@ -298,7 +307,7 @@ def perturbed_run(workdir: Path) -> Path:
     targets = compared_tables(workdir, configs)
     targets += [t for t in BYTE_STABLE_UNDER_NOISE if t.startswith("figures/")]
     assert "reports/comparison.csv" in targets
-    run_pipeline(workdir, configs=configs, targets=tuple(targets))
+    run_pipeline(workdir, configs=configs, targets=tuple(targets), nice=BACKGROUND_NICE)
     return workdir
 
 
