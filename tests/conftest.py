@@ -114,15 +114,7 @@ def _start_run(name: str, factory) -> object:
             _POOL = ThreadPoolExecutor(max_workers=len(_smoke_runners()),
                                        thread_name_prefix="smoke")
         workdir = factory.mktemp(name)
-        def _timed(name=name, workdir=workdir):
-            import time as _t
-            with open("/tmp/prof/tl.txt", "a") as fh:
-                fh.write(f"{_t.time():.1f} start {name}\n")
-            out = _smoke_runners()[name](workdir)
-            with open("/tmp/prof/tl.txt", "a") as fh:
-                fh.write(f"{_t.time():.1f} end {name}\n")
-            return out
-        _RUNS[name] = _POOL.submit(_timed)
+        _RUNS[name] = _POOL.submit(_smoke_runners()[name], workdir)
     return _RUNS[name]
 
 
