@@ -450,3 +450,57 @@ def test_a_polished_pose_that_does_not_fit_is_never_certified(monkeypatch):
     cert = cm.Certifier(robot, cm.CertifyParams(max_nodes=5)).certify(L)
     assert not cert.solved
     assert np.all(np.isnan(cert.pose)) or cable_excess(robot, cert.pose, L) <= 1e-7
+
+
+@pytest.mark.parametrize("side", [1.0, -1.0])
+def test_a_spread_on_either_side_of_the_returned_com_makes_it_not_unique(monkeypatch, side):
+    """unique_position: every relaxed COM as low as the answer lies within position_tol of
+    the returned one, on both sides. Bounds of the spread programs moved outward by 1 mm on
+    one side (min x lower, or max x higher) must make the position not unique."""
+    original_init, original_bound = cm._Program.__init__, cm._Program.dual_bound
+
+    def init(self, robot, box=None, objective=None, height_cap=False, _pattern=True):
+        original_init(self, robot, box, objective, height_cap, _pattern)
+        self.probe_objective = None if objective is None else np.asarray(objective, float)
+
+    def bound(self, z, b, box):
+        value = original_bound(self, z, b, box)
+        obj = getattr(self, "probe_objective", None)
+        if obj is not None and obj[0] == side:  # the program bounding side * x from below
+            value -= 1e-3
+        return value
+
+    monkeypatch.setattr(cm._Program, "__init__", init)
+    monkeypatch.setattr(cm._Program, "dual_bound", bound)
+    robot = paper_robot()
+    L = robot.ik(np.array([[0.01, 0.02, -0.1, 0, 0, 0]]))[0]
+    cert = cm.Certifier(robot).certify(L, spread=True)
+    assert cert.status == "certified" and cert.unique_position is False
+
+
+def test_params_from_config_map_every_key_to_its_field():
+    section = {"tol_m": 1e-8, "rank_tol": 2e-3, "fit_tol_m": 3e-7, "max_nodes": 44,
+               "max_seconds": 5.5, "position_tol_m": 6e-5, "clarabel": {"max_iter": 77}}
+    params = cm.CertifyParams.from_config(section)
+    assert (params.tol, params.rank_tol, params.fit_tol, params.max_nodes, params.max_seconds,
+            params.position_tol) == (1e-8, 2e-3, 3e-7, 44, 5.5, 6e-5)
+    assert params.clarabel["max_iter"] == 77
+    from tests.conftest import load_repo_config
+
+    repo = cm.CertifyParams.from_config(load_repo_config()["certify"])
+    assert repo.position_tol == load_repo_config()["certify"]["position_tol_m"]
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+def test_a_batch_in_chunks_answers_every_row_in_order(workers):
+    robot = uneven_robot()
+    rng = np.random.default_rng(8)
+    L = np.array([random_lengths(robot, rng, 0.001, 5.0) for _ in range(5)])
+    L[3] *= 0.2  # an infeasible row among them
+    batch = cm.certify_batch(robot, L, workers=workers, chunk=2)
+    assert len(batch) == len(L)
+    single = cm.Certifier(robot).certify_many(L)
+    assert [c.status for c in batch] == [c.status for c in single]
+    assert batch[3].status == "infeasible"
+    for a, b in zip(batch, single, strict=True):
+        np.testing.assert_allclose(a.pose, b.pose, atol=1e-9)

@@ -200,3 +200,18 @@ def test_the_neuron_caps_are_judged_against_the_samples_that_fit():
     assert list(checks.split_can_fit_the_neurons(
         {"lolimot": lo, "robot": cfg["robot"], "dataset": {**cfg["dataset"], "n_train": n_train}}
     )) == []
+
+
+def test_a_settle_budget_of_exactly_the_least_time_is_enough():
+    """sim.max_steps x sim.timestep "at least" MIN_SETTLE_TIME_S: the bound itself passes."""
+    from cablefk import checks
+
+    def problems(dt, steps):
+        return list(checks.settle_budget_covers_a_swing(
+            {"sim": {"timestep": dt, "max_steps": steps}}))
+
+    assert problems(checks.MIN_SETTLE_TIME_S, 1) == []
+    assert problems(0.004, 24) == [
+        "sim.timestep, sim.max_steps: 24 steps of 0.004 s simulate 0.096 s per settle, under "
+        "0.1 s: no swing settles in that; use a step of a few ms (config.yaml: 0.004) or raise "
+        "sim.max_steps"]

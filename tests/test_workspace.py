@@ -201,3 +201,21 @@ def test_kept_mask_and_pick_example():
     with pytest.raises(ValueError, match="example_row"):
         dataset.pick_example(frame, robot, 45, row=9)
     np.testing.assert_array_equal(dataset.sample_ids(frame), np.arange(4))
+
+
+def test_a_rest_at_the_lowest_com_turned_away_counts_at_the_lowest_position_only():
+    """n_release_at_lowest_position counts rests whose COM is within match_tol of the lowest
+    one's, whatever their orientation; n_release_at_lowest needs the pose too."""
+    robot = paper_robot()
+    lengths = robot.ik(np.array([0.0, 0.05, 0.1, 0, 0, 0]))
+    eq = _tied_equilibrium(robot, lengths)
+    cfg = uniqueness.UniquenessSettings(releases=2, match_tol=1e-4)
+    turned = eq.pose + np.array([0, 0, 0, 0, 0, 0.2])  # same COM, 0.2 rad about z
+    out = uniqueness._releases(robot, lengths, eq, np.array([True, False]),
+                               np.random.default_rng(0), cfg, _FixedSettler(turned))
+    assert out["n_release_at_lowest_position"] == 2
+    assert out["n_release_at_lowest"] == 0 and out["release_max_com_distance_m"] == 0.0
+    moved = eq.pose + np.array([2e-4, 0, 0, 0, 0, 0])  # 2 x match_tol away, same rotation
+    out = uniqueness._releases(robot, lengths, eq, np.array([True, False]),
+                               np.random.default_rng(0), cfg, _FixedSettler(moved))
+    assert out["n_release_at_lowest_position"] == 0
