@@ -504,3 +504,38 @@ def test_a_batch_in_chunks_answers_every_row_in_order(workers):
     assert batch[3].status == "infeasible"
     for a, b in zip(batch, single, strict=True):
         np.testing.assert_allclose(a.pose, b.pose, atol=1e-9)
+
+
+#: Lengths of the paper's robot whose lowest pose is a neutral family (the exact FK says
+#: "neutral": the EE turns about a line through the COM without rising). Found with
+#: exact.solve_exact on random poses (angles to 0.8 rad, 3 mm of noise, seed 1).
+NEUTRAL_LENGTHS = [[0.308569306, 0.346700839, 0.393773031, 0.373249047],
+                   [0.368947312, 0.375100951, 0.375266035, 0.35463269]]
+
+
+@pytest.mark.parametrize("lengths", NEUTRAL_LENGTHS)
+def test_a_neutral_family_is_tied_whatever_the_rank_test_says(lengths):
+    """Several lowest poses: "tied", never "certified", even with a rank tolerance so loose
+    that the relaxation's optimum would pass as one rotation."""
+    robot = paper_robot()
+    for rank_tol in (1e-3, 0.5):
+        cert = cm.Certifier(robot, cm.CertifyParams(rank_tol=rank_tol)).certify(
+            np.array(lengths))
+        assert cert.status == "tied", (rank_tol, cert.status, cert.reason)
+
+
+def test_an_unverified_infeasibility_is_uncertified_not_infeasible(monkeypatch):
+    """Clarabel says "PrimalInfeasible" but no proof checks (the lengths fit a pose): the
+    answer is uncertified, with the solver's word in the reason, never "infeasible"."""
+    robot = paper_robot()
+    L = robot.ik(np.array([[0.0, 0.0, -0.1, 0.0, 0.0, 0.0]]))[0]
+
+    class Claimed:
+        status = "PrimalInfeasible"
+        x = np.full(17, np.nan)
+        z = np.full(40, np.nan)
+
+    monkeypatch.setattr(cm._Program, "solve", lambda self, b, settings: Claimed())
+    cert = cm.Certifier(robot).certify(L)
+    assert cert.status == "uncertified" and "PrimalInfeasible" in cert.reason
+    assert "not verified" in cert.reason

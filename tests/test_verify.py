@@ -553,3 +553,18 @@ def test_a_files_own_unit_tolerance_comes_before_the_global_one():
     committed = ours.assign(mae_mm=[1.0])
     assert verify.compare_tables(ours, committed, "reports/offmanifold.csv", spec) == []
     assert verify.compare_tables(ours, committed, "reports/other.csv", spec) != []
+
+
+def test_only_names_a_file_our_tree_lacks_as_missing(tmp_path):
+    """make verify ONLY=...: a named file the partial rebuild did not write is missing."""
+    spec = verify.load_spec(SPEC_PATH)
+    ours, committed = tmp_path / "ours", tmp_path / "committed"
+    for root in (ours, committed):
+        (root / "reports").mkdir(parents=True)
+        (root / "reports" / "a.csv").write_text("x\n1\n")
+    (committed / "reports" / "b.csv").write_text("x\n2\n")
+    results = verify.compare_trees(verify.DirTree(ours, ["reports"]),
+                                   verify.DirTree(committed, ["reports"]), spec,
+                                   only=["reports/b.csv", "reports/a.csv"])
+    assert [(r.name, r.status) for r in results] == [("reports/a.csv", verify.REPRODUCED),
+                                                     ("reports/b.csv", verify.MISSING)]

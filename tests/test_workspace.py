@@ -219,3 +219,17 @@ def test_a_rest_at_the_lowest_com_turned_away_counts_at_the_lowest_position_only
     out = uniqueness._releases(robot, lengths, eq, np.array([True, False]),
                                np.random.default_rng(0), cfg, _FixedSettler(moved))
     assert out["n_release_at_lowest_position"] == 0
+
+
+def test_release_poses_fill_the_angle_range_on_both_sides():
+    """random_poses_inside: angles uniform in [-limit, limit], every cable within its length."""
+    robot = paper_robot()
+    lengths = robot.ik(np.array([0.0, 0.05, 0.1, 0, 0, 0]))
+    limit = 0.3
+    poses = uniqueness.random_poses_inside(robot, lengths, 60, np.random.default_rng(2), limit)
+    angles = poses[:, 3:]
+    assert np.all(np.abs(angles) <= limit)
+    assert (angles < -limit / 2).any(axis=0).all() and (angles > limit / 2).any(axis=0).all()
+    assert abs(angles.mean()) < 0.1 * limit
+    reach = np.linalg.norm(robot.cable_vectors(poses), axis=2)
+    assert np.all(reach <= lengths + 1e-9)
