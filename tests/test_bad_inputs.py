@@ -9,6 +9,7 @@ from . import bad_inputs
 
 CONFIG_CASES = bad_inputs.config_cases()
 OTHER_CASES = bad_inputs.other_cases()
+DOC_LINES = set(bad_inputs.DOC.read_text().splitlines())
 
 
 @pytest.mark.parametrize("case", CONFIG_CASES, ids=[c["case"] for c in CONFIG_CASES])
@@ -25,3 +26,14 @@ def test_bad_input_is_refused_naming_its_key(case, tmp_path):
 def test_the_table_of_bad_inputs_is_current(tmp_path):
     assert bad_inputs.DOC.read_text() == bad_inputs.render(tmp_path), (
         "docs/bad_inputs.md is out of date: run `.venv/bin/python -m tests.bad_inputs`")
+
+
+@pytest.mark.parametrize("case", CONFIG_CASES, ids=[c["case"] for c in CONFIG_CASES])
+def test_bad_config_gets_exactly_the_documented_message(case):
+    """Each config case's whole message is the row docs/bad_inputs.md shows (the fast,
+    per-case form of the table test: a changed word of a check fails here, naming it)."""
+    change = case.get("yaml", f"delete {case.get('delete')}").strip().replace("\n", " ")
+    row = (f"| {bad_inputs._cell(case['case'])} | `{bad_inputs._cell(change)}` | "
+           f"{bad_inputs._cell(bad_inputs.config_message(case))} |")
+    assert row in DOC_LINES, row
+
