@@ -7,6 +7,10 @@ CORES  ?= all
 # bash for `set -o pipefail` (the venv step filters pip's output and must keep its exit status;
 # the filter itself may match nothing, when every pin is installed already).
 SHELL  := /bin/bash
+# Let Python cache compiled modules (and pytest its rewritten test modules) even where the
+# environment sets PYTHONDONTWRITEBYTECODE: without the cache every pytest process compiles and
+# rewrites the 70 test modules again (~4 s of each test run's collection, measured here).
+unexport PYTHONDONTWRITEBYTECODE
 
 .PHONY: reproduce verify smoke-reference test test-fast test-sweep test-slurm mutation mutation-c lint report clean-results venv
 
