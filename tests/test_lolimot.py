@@ -276,3 +276,16 @@ def test_loading_and_querying_a_model_does_not_import_scikit_learn(tmp_path):
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True)
     assert out.stdout.strip() == "[]"
+
+
+def test_grid_search_and_pipelines_take_it_like_any_regressor():
+    from sklearn.model_selection import GridSearchCV
+    from sklearn.pipeline import make_pipeline
+    from sklearn.preprocessing import StandardScaler
+
+    X, y = _sum2d(400)
+    search = GridSearchCV(LoLiMoTRegressor(), {"n_neurons": [2, 6]}, cv=2).fit(X, y)
+    assert search.best_params_ == {"n_neurons": 6}
+    pipe = make_pipeline(StandardScaler(), LoLiMoTRegressor(n_neurons=4)).fit(X, y)
+    assert pipe.score(X, y) > 0.5
+    assert pipe.get_params()["lolimotregressor__n_neurons"] == 4
