@@ -252,3 +252,37 @@ def test_a_top_level_value_given_as_text_is_not_a_nested_override():
     cfg["seed"] = "3"
     (line,) = cfgmod.problems(cfg, overrides={"seed": "3"})
     assert line.startswith("seed: '3' is not of type 'integer'") and NESTED not in line
+
+
+def test_at_most_max_listed_problems_are_shown_then_how_many_more():
+    from cablefk.model import config as cfgmod
+
+    n = cfgmod.MAX_LISTED
+    for count, tail in [(n, None), (n + 1, "  ... and 1 more"), (n + 5, "  ... and 5 more")]:
+        lines = [f"key{i:02d}: bad" for i in range(count)]
+        with pytest.raises(cfgmod.ConfigError) as err:
+            cfgmod.raise_problems(lines)
+        shown = str(err.value).splitlines()
+        assert shown[0] == "invalid config:" and shown[1:n + 1] == [f"  {x}" for x in lines[:n]]
+        assert (shown[n + 1:] == [tail]) if tail else len(shown) == n + 1
+    cfgmod.raise_problems([])  # nothing to say: no error
+
+
+def test_problems_come_sorted_by_key_path_with_the_hints_for_counts_and_unknown_keys():
+    from cablefk.model import config as cfgmod
+
+    cfg = load_repo_config()
+    cfg["seed"] = 2.0 ** 53  # a count written with an exponent: beyond any count
+    cfg["dataset"]["n_train"] = 100.0
+    cfg["robot"]["zzzz"] = 1  # nothing close to it: the known keys are listed
+    lines = cfgmod.problems(cfg)
+    assert [ln.split(":")[0] for ln in lines] == ["dataset.n_train", "robot", "seed"]
+    assert lines[0].endswith("; a count is written as a whole number without a decimal point "
+                             "(e.g. 2, not 2.0)")
+    known = ", ".join(sorted(cfgmod.schema()["properties"]["robot"]["properties"]))
+    assert lines[1].endswith(f"; remove it; known keys: {known}")
+    assert lines[2] == ("seed: 9007199254740992.0 is not of type 'integer'; 9.0072e+15 is beyond "
+                        "any count this config can use (YAML reads a number with an exponent as a "
+                        "float): write a whole number")
+    cfg["seed"] = 2.0 ** 53 - 1
+    assert cfgmod.problems(cfg)[2].endswith("without a decimal point (e.g. 2, not 2.0)")
