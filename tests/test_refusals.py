@@ -215,3 +215,69 @@ def test_a_settle_budget_of_exactly_the_least_time_is_enough():
         "sim.timestep, sim.max_steps: 24 steps of 0.004 s simulate 0.096 s per settle, under "
         "0.1 s: no swing settles in that; use a step of a few ms (config.yaml: 0.004) or raise "
         "sim.max_steps"]
+
+
+def _planned_samples(cfg) -> tuple[int, int]:
+    from cablefk.data.sweeps import SweepParams
+
+    params = SweepParams.from_config(cfg["sweeps"])
+    return params.n_samples, params.n_sweeps
+
+
+def test_every_documented_bound_of_the_cross_key_checks_is_inclusive():
+    """Each check says "at most" or "between": the bound itself passes, one past it fails."""
+    from cablefk import checks
+
+    cfg = load_repo_config()
+    n_samples, n_sweeps = _planned_samples(cfg)
+
+    def refused(check, **sections):
+        merged = {k: ({**cfg[k], **v} if isinstance(v, dict) else v) for k, v in sections.items()}
+        return list(check({**cfg, **merged}))
+
+    assert refused(checks.sample_cap, dataset={"max_samples": n_samples}) == []
+    assert refused(checks.sample_cap, dataset={"max_samples": n_samples - 1}) != []
+    half = n_samples // 2
+    assert refused(checks.split_fits_the_sweeps,
+                   dataset={"n_train": half, "n_test": n_samples - half}) == []
+    assert refused(checks.split_fits_the_sweeps,
+                   dataset={"n_train": half, "n_test": n_samples - half + 1}) != []
+    for shards, ok in [(1, True), (n_sweeps, True), (0, False), (n_sweeps + 1, False)]:
+        assert (refused(checks.shards_fit_the_layers, dataset={"shards": shards}) == []) is ok
+    room = n_samples - int(cfg["dataset"]["n_test"])
+    for size, ok in [(room, True), (room + 1, False)]:
+        assert (refused(checks.learning_curve_sizes_fit_the_split,
+                        learning_curves={"sizes": [10, size]}) == []) is ok
+    n = len(cfg["robot"]["anchors"])
+    for k, ok in [(1, True), (n, True), (0, False), (n + 1, False)]:
+        assert (refused(checks.shell_cable_exists, workspace={"shell_cable": k}) == []) is ok
+    for ticks, ok in [(checks.MAX_CONTROL_TICKS, True), (checks.MAX_CONTROL_TICKS + 1, False)]:
+        assert (refused(checks.control_ticks_are_bounded,
+                        benchmarks={"control_ticks": ticks}) == []) is ok
+    dt = checks.MAX_TIMESTEP_S
+    assert refused(checks.time_step_and_gravity_can_settle, sim={"timestep": dt}) == []
+    assert refused(checks.time_step_and_gravity_can_settle, sim={"timestep": dt * 1.01}) != []
+    g = checks.MAX_STEP_FALL_M / 0.004 ** 2  # the fall in one step exactly at the bound
+    assert refused(checks.time_step_and_gravity_can_settle, sim={"timestep": 0.004},
+                   robot={"gravity": g}) == []
+    (line,) = refused(checks.time_step_and_gravity_can_settle, sim={"timestep": 0.004},
+                      robot={"gravity": g * 1.5})
+    assert line.startswith("robot.gravity, sim.timestep: the EE falls g x timestep^2 = 1.5 m "
+                           "in one step")
+
+
+@pytest.mark.parametrize("kind, count", [("lengths", 4), ("trilateration", 3),
+                                         ("trilateration+lengths", 7)])
+def test_the_improved_models_inputs_are_counted_per_feature_kind(kind, count):
+    """An improved model of ``lolimot.improved_max_neurons`` neurons needs neurons x (inputs +
+    1) samples, the inputs being its feature kind's (cablefk.learn.features)."""
+    from cablefk import checks
+    from cablefk.learn import features
+    from cablefk.model.robot import Robot
+
+    cfg = load_repo_config()
+    rng = np.random.default_rng(0)
+    robot = Robot.from_config(cfg["robot"])
+    L = robot.ik(np.c_[rng.uniform(-0.05, 0.05, (3, 2)), rng.uniform(0, 0.1, 3), np.zeros((3, 3))])
+    assert features.make_features(robot, kind)(L).shape[1] == count
+    assert checks._feature_count(kind, robot.n_cables) == count
