@@ -218,17 +218,19 @@ def test_bad_lengths_raise_naming_lengths(bad):
 
 
 @pytest.mark.slow  # > 1 s
-def test_solver_failure_is_never_certified(monkeypatch):
+def _certify_with_solver_saying(monkeypatch, status: str, **params) -> Certificate:
+    """Certify a reachable pose of the paper's robot while every program "returns" ``status``
+    with no solution (NaN primal and dual points)."""
     robot = paper_robot()
     L = robot.ik(np.array([[0.0, 0.0, -0.1, 0.0, 0.0, 0.0]]))[0]
+    said = type("Said", (), {"status": status, "x": np.full(17, np.nan),
+                             "z": np.full(40, np.nan)})
+    monkeypatch.setattr(cm._Program, "solve", lambda self, b, settings: said())
+    return cm.Certifier(robot, cm.CertifyParams(**params)).certify(L)
 
-    class Failed:
-        status = "MaxIterations"
-        x = np.full(17, np.nan)
-        z = np.full(40, np.nan)
 
-    monkeypatch.setattr(cm._Program, "solve", lambda self, b, settings: Failed())
-    cert = cm.Certifier(robot, cm.CertifyParams(max_nodes=20)).certify(L)
+def test_solver_failure_is_never_certified(monkeypatch):
+    cert = _certify_with_solver_saying(monkeypatch, "MaxIterations", max_nodes=20)
     assert cert.status == "uncertified"
     assert "MaxIterations" in cert.reason
     assert not cert.solved
@@ -527,15 +529,6 @@ def test_a_neutral_family_is_tied_whatever_the_rank_test_says(lengths):
 def test_an_unverified_infeasibility_is_uncertified_not_infeasible(monkeypatch):
     """Clarabel says "PrimalInfeasible" but no proof checks (the lengths fit a pose): the
     answer is uncertified, with the solver's word in the reason, never "infeasible"."""
-    robot = paper_robot()
-    L = robot.ik(np.array([[0.0, 0.0, -0.1, 0.0, 0.0, 0.0]]))[0]
-
-    class Claimed:
-        status = "PrimalInfeasible"
-        x = np.full(17, np.nan)
-        z = np.full(40, np.nan)
-
-    monkeypatch.setattr(cm._Program, "solve", lambda self, b, settings: Claimed())
-    cert = cm.Certifier(robot).certify(L)
+    cert = _certify_with_solver_saying(monkeypatch, "PrimalInfeasible")
     assert cert.status == "uncertified" and "PrimalInfeasible" in cert.reason
     assert "not verified" in cert.reason
