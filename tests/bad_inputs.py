@@ -317,6 +317,10 @@ def shard_cases() -> list[Case]:
     ]
 
 
+#: A config file that holds ``robot.mass`` twice (line 3 repeats line 2's key).
+DUPLICATE_MASS = "robot:\n  mass: 0.6\n  mass: 5.0\n"
+
+
 def _config_file(folder: Path, name: str, text: str) -> str:
     path = folder / name
     path.write_text(text)
@@ -328,7 +332,7 @@ def config_file_cases() -> list[Case]:
     g = "Config files (refused at DAG parse time, before the schema)"
     return [
         Case(g, "a duplicate key (YAML keeps the last)", "duplicate key 'mass'",
-             lambda d: _config_file(d, "dup.yaml", "robot:\n  mass: 0.6\n  mass: 5.0\n")),
+             lambda d: _config_file(d, "dup.yaml", DUPLICATE_MASS)),
         Case(g, "an empty config file", "empty.yaml",
              lambda d: _config_file(d, "empty.yaml", "")),
         Case(g, "a config file of comments only", "comments.yaml",
@@ -342,7 +346,7 @@ def _run(folder: Path, *argv: str) -> str:
     """The one problem ``cablefk run ARGV`` names (in ``folder``, with an empty and a
     duplicate-key config file there)."""
     (folder / "empty.yaml").write_text("")
-    (folder / "dup.yaml").write_text("robot:\n  mass: 0.6\n  mass: 5.0\n")
+    (folder / "dup.yaml").write_text(DUPLICATE_MASS)
     (folder / "ok.yaml").write_text("seed: 3\n")
     args = [a.replace("<dir>", str(folder)) for a in argv]
     problems = snakemake_arg_problems(args)

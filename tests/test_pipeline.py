@@ -189,6 +189,7 @@ def cluster_run_after_interrupt(workdir: Path) -> Path:
         os.killpg(proc.pid, signal.SIGTERM)
         proc.wait(timeout=60)
     (workdir / ".interrupted").write_text(str(interrupted))
+    (workdir / ".targets").write_text("\n".join(targets))  # what was asked, for its test
     shutil.rmtree(workdir / ".snakemake" / "locks", ignore_errors=True)
     run_pipeline(workdir, *CLUSTER, targets=targets)
     return workdir
@@ -200,7 +201,7 @@ def test_cluster_executor_after_interrupt_gives_the_same_bytes(smoke_run, smoke_
     killed part-way and resumed, gives the local run's datasets, models and tables, byte for
     byte (timings aside)."""
     assert (smoke_cluster_run / ".interrupted").read_text() == "True"
-    tables = compared_tables(smoke_cluster_run)
+    tables = (smoke_cluster_run / ".targets").read_text().splitlines()
     assert "reports/comparison.csv" in tables and "figures/" not in " ".join(tables)
     assert all((smoke_cluster_run / t).is_file() for t in tables)
     assert_same_outputs(smoke_run, smoke_cluster_run, only_right=True)

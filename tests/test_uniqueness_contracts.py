@@ -17,6 +17,7 @@ from cablefk.physics import statics, uniqueness
 
 from .conftest import uneven_robot
 from .test_statics_minima import GAP, LENGTHS
+from .test_workspace import _StandInSettler
 
 SETTINGS = uniqueness.UniquenessSettings(starts=24, releases=0)
 
@@ -258,17 +259,6 @@ def test_a_length_set_without_an_equilibrium_gives_an_empty_row_not_a_crash():
     assert all(np.isnan(row[k]) for k in measured), {k: row[k] for k in measured}
 
 
-class _RestAtTheLowest:
-    """A picklable settler factory's product: rests at the multi-start's lowest pose."""
-
-    def __init__(self, robot):
-        self.robot = robot
-
-    def settle(self, lengths, initial_pose=None):
-        pose = statics.lowest_equilibrium(self.robot, lengths, starts=2, seed=0).pose
-        return type("Rest", (), {"pose": pose, "converged": True})()
-
-
 @pytest.mark.parametrize("workers", [1, 2])
 def test_the_study_table_is_one_study_row_per_set_with_its_child_seed(workers):
     """uniqueness_study's contract: one row per length set, ``set_id`` in input order, the
@@ -281,7 +271,7 @@ def test_the_study_table_is_one_study_row_per_set_with_its_child_seed(workers):
     cfg = uniqueness.UniquenessSettings(starts=4, releases=2)
     params = statics.StaticsParams()
     table = uniqueness.uniqueness_study(robot, lengths, np.random.SeedSequence(5), cfg, params,
-                                        _RestAtTheLowest, workers=workers)
+                                        _StandInSettler, workers=workers)
     names = [f"l{i + 1}" for i in range(robot.n_cables)]
     assert list(table.columns[:1 + robot.n_cables]) == ["set_id", *names]
     assert table["set_id"].tolist() == list(range(len(lengths)))
@@ -289,7 +279,7 @@ def test_the_study_table_is_one_study_row_per_set_with_its_child_seed(workers):
     children = np.random.SeedSequence(5).spawn(len(lengths))
     for i, (row_lengths, child) in enumerate(zip(lengths, children, strict=True)):
         expected = uniqueness.study_length_set(robot, row_lengths, child, cfg, params,
-                                               _RestAtTheLowest(robot))
+                                               _StandInSettler(robot))
         got = table.iloc[i].drop(["set_id", *names]).to_dict()
         assert list(got) == list(expected)
         pd.testing.assert_series_equal(pd.Series(got, dtype=object),
@@ -313,7 +303,7 @@ def test_the_summary_rows_are_those_of_the_committed_tables():
     lengths = robot.ik(np.array([[0.0, 0.05, 0.1, 0, 0, 0], [0.03, -0.08, 0.06, 0.1, 0, 0]]))
     cfg = uniqueness.UniquenessSettings(starts=4, releases=1, match_margin=2.0)
     table = uniqueness.uniqueness_study(robot, lengths, np.random.SeedSequence(5), cfg,
-                                        statics.StaticsParams(), _RestAtTheLowest)
+                                        statics.StaticsParams(), _StandInSettler)
     summary = uniqueness.summarise_uniqueness(table, cfg)
     assert summary["id"].tolist() == reference["id"].tolist()
     assert summary["quantity"].tolist() == reference["quantity"].tolist()
