@@ -125,6 +125,7 @@ mutation: $(STAMP) requirements-mutation.lock
 	$(MAKE) mutation-c
 
 # The C exact FK (physics/_exactfk.c) through the differential test: hand-written mutants,
-# each built into a temporary copy of src/ (tests/mutation_c.py; ~10 s a mutant).
+# each built into a temporary copy of src/ (tests/mutation_c.py; the fast tier and the full
+# sweep: ~10 s a killed mutant, ~45 s a survivor, ~8 min in all).
 mutation-c: $(STAMP) test-sweep
 	OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 nice -n 15 $(BIN)/python tests/mutation_c.py

@@ -9,6 +9,8 @@ import os
 # environment variable is missing" and then falls back anyway (cablefk.report.mujoco_view).
 os.environ.setdefault("MUJOCO_GL", "egl")
 
+import copy
+import functools
 import shutil
 import subprocess
 import time
@@ -21,6 +23,8 @@ import yaml
 from cablefk.model.robot import Robot
 
 REPO = Path(__file__).resolve().parents[1]
+#: The tolerance spec of `make verify`.
+TOLERANCES = REPO / "workflow" / "data" / "tolerances.yaml"
 
 
 def in_git_checkout(path: Path = REPO) -> bool:
@@ -37,9 +41,26 @@ needs_git = pytest.mark.skipif(not in_git_checkout(), reason="not a git checkout
 
 
 def load_repo_config() -> dict:
-    """The committed config.yaml (the paper's setup)."""
+    """The committed config.yaml (the paper's setup): a fresh copy each call, so a test may
+    change it."""
+    return copy.deepcopy(_parsed_repo_config())
+
+
+@functools.lru_cache(maxsize=1)
+def _parsed_repo_config() -> dict:
+    # Parsed once per process: some 470 tests read the config, and PyYAML's pure-Python
+    # parser takes ~25 ms a read (a third of the unit tests' CPU before this cache).
     with open(REPO / "config.yaml") as fh:
         return yaml.safe_load(fh)
+
+
+@pytest.fixture(scope="module")
+def spec():
+    """The pipeline's tolerance spec (workflow/data/tolerances.yaml), as `make verify` reads it
+    (tests/test_verify.py, tests/test_verify_contracts.py)."""
+    from cablefk.report import verify
+
+    return verify.load_spec(TOLERANCES)
 
 
 def paper_robot() -> Robot:

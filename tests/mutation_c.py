@@ -1,12 +1,12 @@
 """Mutation testing of the compiled exact FK (src/cablefk/physics/_exactfk.c) through the
-differential test (tests/test_exact_differential.py, fast tier), which mutmut cannot do (it
+differential test (tests/test_exact_differential.py with its full sweep), which mutmut cannot do (it
 mutates Python only). Run by ``make mutation-c``; docs/mutation.md reports the result.
 
 Each mutant is one hand-written text replacement of the C source (realistic slips: a wrong
 distance, comparison or sign, an off-by-one, a setting not passed), compiled with the flags of
 setup.py into a copy of ``src/`` in a temporary folder that is put first on ``PYTHONPATH``, so
-the worktree's own build is never touched. A mutant is *killed* when the fast differential
-test fails (or the build fails: reported apart), *survives* otherwise.
+the worktree's own build is never touched. A mutant is *killed* when the differential test
+fails (or the build fails: reported apart), *survives* otherwise.
 
     .venv/bin/python tests/mutation_c.py [NAME ...]    # all, or the named mutants
 """
@@ -25,6 +25,10 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parents[1]
 SOURCE = REPO / "src" / "cablefk" / "physics" / "_exactfk.c"
 TESTS = ["tests/test_exact_differential.py"]
+#: The fast tier and the full sweep (marker ``sweep``, ~45 s): some mutants show only on the
+#: sweep's thousands of plain random queries (the sign of the taut guess), and a killed
+#: mutant stops at its first failing test (``-x``), so only survivors pay for the sweep.
+SELECTION = "not slow or sweep"
 
 #: name -> (original text, mutated text); each original must occur exactly once.
 MUTANTS: dict[str, tuple[str, str]] = {
@@ -98,7 +102,7 @@ def main(names: list[str]) -> int:
             if built.returncode != 0:
                 print(f"{name:40s} build failed", flush=True)
                 continue
-            run = subprocess.run([sys.executable, "-m", "pytest", "-q", "-x", "-m", "not slow",
+            run = subprocess.run([sys.executable, "-m", "pytest", "-q", "-x", "-m", SELECTION,
                                   "-p", "no:cacheprovider", "-o", "addopts=", *TESTS],
                                  cwd=REPO, env=env, capture_output=True, text=True, check=False)
             first = next((ln for ln in run.stdout.splitlines() if ln.startswith("FAILED")), "")

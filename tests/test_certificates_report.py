@@ -12,11 +12,13 @@ from cablefk.report import certificates
 
 
 def cert(status: str, lower: float, upper: float, nodes: int = 1,
-         unique_position: bool | None = True) -> Certificate:
+         unique_position: bool | None = True, seconds: float = 1e-3,
+         spread: float = float("nan")) -> Certificate:
+    """A certificate of a 4-cable robot at height ``upper`` (the tests' stand-in)."""
     return Certificate(pose=np.r_[0.0, 0.0, upper, 0, 0, 0], tension=np.ones(4),
                        taut=np.ones(4, bool), residual=0.0, status=status, lower_bound=lower,
                        upper_bound=upper, gap=upper - lower, unique_position=unique_position,
-                       nodes=nodes, seconds=1e-3)
+                       nodes=nodes, seconds=seconds, position_spread=spread)
 
 
 def test_a_settled_sample_above_the_bound_is_a_local_minimum():
@@ -92,3 +94,26 @@ def test_only_certified_or_tied_answers_count_at_the_root_or_in_the_tree():
     assert summary.loc["certified or tied at the root relaxation", "share_pct"] == 40.0
     assert summary.loc["needed branch and bound", "count"] == 0
     assert summary.loc["gap max", "count"] == 2
+
+
+def test_a_local_minimum_is_judged_on_tol_not_on_fit_tol():
+    """``local_minimum``: the settled height exceeds the certified bound by more than
+    ``tol`` (the certificate's height tolerance); ``fit_tol`` is the length fit's, unrelated."""
+    params = CertifyParams(tol=1e-6, fit_tol=1e-7)
+    certs = [cert("certified", 0.1, 0.1), cert("certified", 0.1, 0.1)]
+    table = certificates.sample_table([0, 1], certs, np.array([0.1 + 5e-7, 0.1 + 2e-6]),
+                                      params)
+    assert table["local_minimum"].tolist() == [False, True]
+
+
+def test_the_local_minima_row_gives_the_largest_height_above_the_bound():
+    """``summary``: the local-minima row counts them and gives the *largest* height above the
+    certified bound among them (um), the worst local minimum the settler stopped in."""
+    params = CertifyParams(tol=1e-7)
+    certs = [cert("certified", 0.1, 0.1) for _ in range(3)]
+    table = certificates.sample_table([0, 1, 2], certs, np.array([0.1 + 2e-6, 0.1 + 5e-6, 0.1]),
+                                      params)
+    row = certificates.summary(table).set_index("quantity").loc[
+        "settled above the certified lowest (local minima)"]
+    assert row["count"] == 2
+    assert row["value_um"] == pytest.approx(5.0, abs=1e-3)

@@ -532,3 +532,34 @@ def test_an_unverified_infeasibility_is_uncertified_not_infeasible(monkeypatch):
     cert = _certify_with_solver_saying(monkeypatch, "PrimalInfeasible")
     assert cert.status == "uncertified" and "PrimalInfeasible" in cert.reason
     assert "not verified" in cert.reason
+
+
+# ------------------------------------------------ round 4 (fresh planted bugs, 2026-12-22)
+@pytest.mark.parametrize("max_nodes", [1, 5])
+def test_the_node_budget_stops_branching_once_it_is_reached(max_nodes):
+    """``max_nodes`` is the node budget (1: the root relaxation only). Branching stops when
+    the count reaches it; the last split may add its second child, so never more than one
+    node over."""
+    robot = top_heavy_robot()
+    lengths = random_lengths(robot, np.random.default_rng(7), 0.005, 10.0)
+    cert = cm.Certifier(robot, cm.CertifyParams(max_nodes=max_nodes)).certify(lengths)
+    assert cert.status == "uncertified"  # the query needs more nodes than the budget
+    assert cert.reason == f"node budget ({max_nodes}) spent"
+    assert max_nodes <= cert.nodes <= max_nodes + 1
+    if max_nodes == 1:
+        assert cert.nodes == 1
+
+
+def test_certify_many_passes_spread_on_to_every_query():
+    """``certify_many(..., spread=True)`` answers ``unique_position`` for each row, as
+    ``certify(row, spread=True)`` does; without it, None."""
+    robot = paper_robot()
+    lengths = np.array([random_lengths(robot, np.random.default_rng(s), 0.002, 5.0)
+                        for s in (1, 2)])
+    certifier = cm.Certifier(robot)
+    with_spread = certifier.certify_many(lengths, spread=True)
+    assert [c.unique_position for c in with_spread] == [
+        certifier.certify(row, spread=True).unique_position for row in lengths]
+    assert all(c.unique_position is not None for c in with_spread if c.solved)
+    assert any(c.solved for c in with_spread)
+    assert [c.unique_position for c in certifier.certify_many(lengths)] == [None, None]

@@ -30,6 +30,9 @@ from cablefk.control.path import Helix, PathOutsideWorkspace
 
 from .conftest import ROBOTS, paper_robot
 
+#: Gradient of the objective (the height): exact, so SLSQP need not difference it.
+_DZ = np.array([0.0, 0.0, 1.0, 0.0, 0.0, 0.0])
+
 
 class QuasiStaticPlant:
     """Rests at the lowest equilibrium of the commanded lengths after every command."""
@@ -48,7 +51,7 @@ class QuasiStaticPlant:
                            constraints=[{"type": "ineq", "fun": fun}], method="SLSQP",
                            options={"ftol": 1e-14, "maxiter": 200})
             return np.r_[res.x, 0.0, 0.0, 0.0]
-        res = minimize(lambda p: p[2], self._pose,
+        res = minimize(lambda p: p[2], self._pose, jac=lambda p: _DZ,
                        constraints=[{"type": "ineq", "fun": lambda p: lengths - robot.ik(p)}],
                        method="SLSQP", options={"ftol": 1e-14, "maxiter": 300})
         return res.x

@@ -125,3 +125,21 @@ def test_shard_sweeps_partition_the_layers():
         shards.shard_sweeps(27, 8, 8)
     with pytest.raises(ValueError, match="dataset.shards"):
         shards.DatasetParams(shards=0, n_train=1, n_test=1)
+
+
+def test_the_angle_filter_counts_only_converged_samples_it_dropped():
+    """``summary``: "dropped by the angle filter" counts converged samples beyond the angle
+    limit; a sample that did not converge is counted once, as not converged."""
+    n = 4
+    df = pd.DataFrame({c: np.zeros(3) for c in dataset.columns(n)})
+    for i in range(n):
+        df[f"l{i + 1}"] = 0.3
+    df["converged"] = [True, True, False]
+    df["alpha"] = [0.0, 0.9, np.nan]  # the second beyond 45 deg
+    df["status"] = ["converged", "converged", "max_steps"]
+    df["split"] = ["train", "dropped", "dropped"]
+    df["n_taut"], df["neutral"] = 4, False
+    table = dataset.summary(df, 45.0, n).set_index("quantity")["value"]
+    assert table["dropped by the angle filter"] == 1
+    assert table["not converged"] == 1
+    assert table["kept (converged, angles within limit)"] == 1

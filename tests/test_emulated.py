@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -89,8 +91,7 @@ def test_each_imperfection_changes_the_run_and_stays_stable(name):
     robot = paper_robot()
     imp = FULL.only(name)
     assert imp.active == (name,)
-    nominal = track(robot, MujocoPlant(robot), SHORT, PARAMS, feedback="estimate",
-                    estimator=trilaterate(robot))
+    nominal = _nominal_estimate_run()
     result = track(robot, EmulatedPlant(robot, imp), SHORT, PARAMS, feedback="estimate",
                    estimator=trilaterate(robot))
     assert result.completed, result.reason
@@ -99,11 +100,21 @@ def test_each_imperfection_changes_the_run_and_stays_stable(name):
     assert diff > 1e-7
 
 
+@functools.cache
+def _nominal_estimate_run():
+    """The nominal plant on :data:`SHORT` with :func:`trilaterate` feedback: the same run for
+    every imperfection, so made once (the tests only read it)."""
+    robot = paper_robot()
+    return track(robot, MujocoPlant(robot), SHORT, PARAMS, feedback="estimate",
+                 estimator=trilaterate(robot))
+
+
 def trilaterate(robot):
     """A stand-in FK model: the zero-angle position whose IK lengths are the measured ones."""
-    from cablefk.learn.features import zero_angle_position
+    from cablefk.learn.features import Trilateration
 
-    return lambda lengths: np.r_[zero_angle_position(robot, lengths), 0.0, 0.0, 0.0]
+    position = Trilateration(robot)
+    return lambda lengths: np.r_[position(lengths), 0.0, 0.0, 0.0]
 
 
 def test_all_imperfections_together_stay_stable():

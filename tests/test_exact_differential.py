@@ -288,3 +288,57 @@ def test_random_queries_agree_full_sweep(name):
     counts = assert_same_answers(robot, *_both(robot, L, est))
     print(name, len(L), counts, f"{time.perf_counter() - t0:.1f} s")
     assert math.isfinite(time.perf_counter() - t0)
+
+
+def refine_one_each(robot: Robot, starts: np.ndarray, L: np.ndarray, guess: np.ndarray,
+                    iters: int) -> dict:
+    """The compiled refinement of each start alone (``_exactfk.refine``): ``kkt``, ``ok``
+    (a KKT point that passed the second-order test), ``neutral``, ``c``, ``R``, ``lam``,
+    ``taut`` (active and loaded) stacked over the rows."""
+    setup = exact.compiled_setup(robot)
+    rows = [exact._exactfk.refine(setup, np.ascontiguousarray(p, dtype=float),
+                                  np.ascontiguousarray(lengths, dtype=float),
+                                  np.ascontiguousarray(g, dtype=float), iters)
+            for p, lengths, g in zip(starts, L, guess, strict=True)]
+    kkt, ok, strict, c, R, lam, active = (np.array(v) for v in zip(*rows, strict=True))
+    # Taut means carrying load (as kkt.refine returns it): an active cable without tension
+    # is slack.
+    return {"kkt": kkt.astype(bool), "ok": ok.astype(bool), "neutral": ok.astype(bool)
+            & ~strict.astype(bool), "c": c, "R": R, "lam": lam,
+            "taut": active & (lam > 1e-9 * robot.weight)}
+
+
+@pytest.mark.parametrize("name", sorted(ROBOTS))
+def test_one_start_refinement_agrees_with_kkt_refine(name):
+    """Each start refined alone, compiled (``_exactfk.refine``, what ``solve_one`` runs per
+    start) against :func:`cablefk.physics.kkt.refine` with the same settings: the same
+    verdict, and where both reach a minimum the same pose, tensions and taut set. The
+    answer of the whole solve is the lowest over several starts, so a wrong active-set
+    order or tolerance in one start's refinement can hide there (docs/mutation.md, round 2:
+    ``drop_least_negative``, ``add_tolerance_sign``); here it cannot. Starts: the estimates
+    of :func:`random_queries` (1-5 cm, 10-30 deg off) with :func:`exact.taut_guess` at them,
+    and the same starts with every cable taut."""
+    from cablefk.physics import kkt
+
+    robot = ROBOTS[name]()
+    L, est = random_queries(robot, 120, seed=2500 + sorted(ROBOTS).index(name), tight=0)
+    if name == "uneven":
+        tL, test = trap_queries(6, seed=25)
+        L, est = np.vstack([L, tL]), np.vstack([est, test])
+    starts, L = np.vstack([est, est]), np.vstack([L, L])
+    guess = np.vstack([exact.taut_guess(robot, est, L[: len(est)]),
+                       np.ones((len(est), robot.n_cables), bool)])
+    c = refine_one_each(robot, starts, L, guess, exact.ITERS)
+    poses, ten, taut, ok, neutral = kkt.refine(
+        robot, starts, L, guess, max_shift=np.inf, max_shift_deg=np.inf,
+        step_limit=exact.STEP_LIMIT, iters=exact.ITERS, rounds=exact.ROUNDS)
+    differ = np.flatnonzero(c["ok"] != ok)
+    assert differ.size == 0, f"verdicts differ at rows {differ[:10]}: {c['ok'][differ[:10]]}"
+    assert ok.mean() > 0.3  # not vacuous: many starts reach a minimum
+    both = ok
+    np.testing.assert_array_equal(c["neutral"][both], neutral[both])
+    assert np.max(np.linalg.norm(c["c"][both] - poses[both, :3], axis=1)) <= POS_TOL
+    turn = rotation_angle(np.swapaxes(c["R"][both], 1, 2) @ rotation(poses[both, 3:]))
+    assert np.all(turn[~neutral[both]] <= ANGLE_TOL), turn.max()
+    np.testing.assert_allclose(c["lam"][both], ten[both], atol=TENSION_TOL * robot.weight)
+    np.testing.assert_array_equal(c["taut"][both], taut[both])

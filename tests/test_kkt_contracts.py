@@ -438,3 +438,41 @@ def test_step_limit_caps_moves_and_turns_separately_per_row():
         pose, _, _, ok, _ = refine(robot, starts, L, taut, step_limit=limit, iters=10)
         assert ok.tolist() == [True, True, True]
         np.testing.assert_allclose(pose, [rest, rest, rest], atol=1e-9)
+
+
+def test_a_neutral_minimum_is_accepted_whatever_it_turned():
+    """``refine``: at a neutral minimum the angles are not set by the lengths, so the rotation
+    shift is not checked (only the COM's). Two attachments on a line through the COM: the EE
+    spins freely about that line. From a start turned 5 deg (the limit is 1 deg) the refined
+    pose is accepted, flagged neutral, both cables loaded."""
+    robot = Robot(anchors=[[-0.3, 0, 0.5], [0.3, 0, 0.5]],
+                  attachments=[[-0.05, 0, 0], [0.05, 0, 0]], mass=1.0,
+                  inertia=[0.001, 0.002, 0.002])
+    rest = np.array([0.0, 0.0, 0.1, 0.0, 0.0, 0.0])
+    start = rest + [0, 0, 0, 0, 0, np.radians(5.0)]
+    pose, ten, taut, ok, neutral = refine(robot, start[None], robot.ik(rest[None]),
+                                          np.ones((1, 2), bool))
+    assert ok[0] and neutral[0]
+    assert taut[0].all() and np.all(ten[0] > 0)
+    np.testing.assert_allclose(pose[0, :3], rest[:3], atol=1e-9)
+
+
+@pytest.mark.parametrize("phi", [0.7, -1.9])
+def test_swing_frequencies_do_not_depend_on_where_the_world_is_turned(phi):
+    """Turning the whole robot (its anchors) about the vertical turns its rest pose with it
+    and changes no frequency: the rotational mass matrix is the inertia in the world frame,
+    ``R I R^T``. Anisotropic inertia and a rest pose turned about z, so a body-frame
+    inertia would show."""
+    from cablefk.model.robot import angles_from_rotation, rotation
+
+    base = paper_robot()
+    robot = base.replace(inertia=[1e-4, 2e-4, 2.5e-4])
+    lengths = robot.ik(np.array([0.0, 0.0, 0.05, 0.0, 0.0, 0.6]))
+    eq = lowest_equilibrium(robot, lengths, starts=4, seed=0)
+    turn = rotation(np.array([0.0, 0.0, phi]))
+    turned = robot.replace(anchors=robot.anchors @ turn.T)
+    pose = np.r_[turn @ eq.pose[:3], angles_from_rotation(turn @ rotation(eq.pose[3:]))]
+    np.testing.assert_allclose(turned.ik(pose), robot.ik(eq.pose), atol=1e-12)
+    np.testing.assert_allclose(swing_frequencies(turned, pose, eq.tension, eq.taut),
+                               swing_frequencies(robot, eq.pose, eq.tension, eq.taut),
+                               rtol=1e-9, atol=1e-9)

@@ -289,3 +289,17 @@ def test_grid_search_and_pipelines_take_it_like_any_regressor():
     pipe = make_pipeline(StandardScaler(), LoLiMoTRegressor(n_neurons=4)).fit(X, y)
     assert pipe.score(X, y) > 0.5
     assert pipe.get_params()["lolimotregressor__n_neurons"] == 4
+
+
+def test_min_samples_leaf_none_means_inputs_plus_one():
+    """``min_samples_leaf=None`` is ``n_features + 1`` (the parameters of one local model):
+    on 1-D data whose only split would leave one sample in a half, growth stops there, as
+    with an explicit 2; an explicit 1 splits."""
+    X, y = np.array([[0.0], [0.1], [0.2], [1.0]]), np.array([0.0, 0.0, 0.0, 5.0])
+    default = LoLiMoTRegressor(n_neurons=2).fit(X, y)
+    two = LoLiMoTRegressor(n_neurons=2, min_samples_leaf=2).fit(X, y)
+    one = LoLiMoTRegressor(n_neurons=2, min_samples_leaf=1).fit(X, y)
+    assert (default.n_neurons_, default.stop_reason_) == (two.n_neurons_, two.stop_reason_)
+    assert (default.n_neurons_, default.stop_reason_) == (1, "no split")
+    assert one.n_neurons_ == 2
+    np.testing.assert_array_equal(default.predict(X), two.predict(X))

@@ -25,7 +25,7 @@ import yaml
 from cablefk.determinism import pin
 from cablefk.report import verify
 
-from .conftest import REPO
+from .conftest import REPO, TOLERANCES
 
 SNAKEMAKE = str(Path(sys.executable).with_name("snakemake"))
 SMOKE = REPO / "tests" / "smoke_config.yaml"
@@ -33,7 +33,7 @@ SMOKE = REPO / "tests" / "smoke_config.yaml"
 SMOKE_3CABLE = REPO / "tests" / "smoke_config_3cable.yaml"
 #: Which files, columns and rows are timings, and every tolerance: the one spec `make verify`
 #: uses. Everything that is not a timing must be byte-stable between two runs.
-SPEC = verify.load_spec(REPO / "workflow" / "data" / "tolerances.yaml")
+SPEC = verify.load_spec(TOLERANCES)
 #: The smoke run's tables as committed (`make smoke-reference` refreshes them).
 SMOKE_REFERENCE = REPO / "tests" / "data" / "smoke_reference"
 
@@ -154,12 +154,22 @@ def local_run(workdir: Path) -> Path:
     return workdir
 
 
-#: The cluster-generic executor, each job a process of its own started from its job script
-#: (``bash`` stands in for the batch system's submit command), as on a cluster. Status checks
-#: every second, not Snakemake's default 10 s: a real batch system needs the pause, but here
-#: each link of the DAG's chains waited up to 10 s for it (the run took ~2 min longer).
+#: The cluster-generic executor: a job script started by a submit command (``bash`` stands
+#: in for the batch system's), which runs Snakemake again in remote mode, as on a cluster.
+#: Status checks every second, not Snakemake's default 10 s: a real batch system needs the
+#: pause, but here each link of the DAG's chains waited up to 10 s for it.
 CLUSTER = ("--executor", "cluster-generic", "--cluster-generic-submit-cmd", "bash",
            "--jobs", "2", "--seconds-between-status-checks", "1")
+
+
+def one_group() -> tuple[str, ...]:
+    """Snakemake arguments putting every rule in one job group, so the cluster executor
+    submits the rerun as a single group job. Each job of its own would start Snakemake again
+    (~2 s of CPU to import it and parse the workflow, a third of the rerun's CPU); one rule a
+    job under a real batch system is what `make test-slurm` runs (in .ci/run)."""
+    rules = sorted({m for f in (REPO / "workflow" / "rules").glob("*.smk")
+                    for m in re.findall(r"^rule (\w+):", f.read_text(), flags=re.M)})
+    return ("--groups", *(f"{r}=smoke" for r in rules), "--group-components", "smoke=1000")
 
 
 def compared_tables(workdir: Path, configs: tuple[Path, ...] = (SMOKE,)) -> list[str]:
@@ -169,14 +179,16 @@ def compared_tables(workdir: Path, configs: tuple[Path, ...] = (SMOKE,)) -> list
 
 
 def cluster_run_after_interrupt(workdir: Path) -> Path:
-    """Start the smoke pipeline under :data:`CLUSTER`, kill it once a first result is written,
-    and resume it (fixture ``smoke_cluster_run``). It builds what its test compares: the
+    """Start the smoke pipeline under :data:`CLUSTER` as one group job (:func:`one_group`),
+    kill it once a first result is written, and resume it (fixture ``smoke_cluster_run``).
+    It builds what its test compares: the
     tables of :func:`compared_tables` and the results they need. The figures and the timing
     rules, which no comparison reads, are left to the local run (and to `make test-slurm`,
     which runs every target under a real cluster's executor)."""
     workdir.mkdir(parents=True, exist_ok=True)
     targets = tuple(compared_tables(workdir))
-    proc = subprocess.Popen(snakemake_cmd(workdir, *CLUSTER, targets=targets), cwd=workdir,
+    proc = subprocess.Popen(snakemake_cmd(workdir, *CLUSTER, *one_group(), targets=targets),
+                            cwd=workdir,
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                             start_new_session=True)
     deadline = time.monotonic() + 300
@@ -191,7 +203,7 @@ def cluster_run_after_interrupt(workdir: Path) -> Path:
     (workdir / ".interrupted").write_text(str(interrupted))
     (workdir / ".targets").write_text("\n".join(targets))  # what was asked, for its test
     shutil.rmtree(workdir / ".snakemake" / "locks", ignore_errors=True)
-    run_pipeline(workdir, *CLUSTER, targets=targets)
+    run_pipeline(workdir, *CLUSTER, *one_group(), targets=targets)
     return workdir
 
 

@@ -195,3 +195,13 @@ def test_rotation_angle_of_relative_rotations():
     rel = np.swapaxes(a, 1, 2) @ b
     np.testing.assert_allclose(rotation_angle(rel), [0.25, 0.4], atol=1e-12)
     assert rotation_angle(np.eye(3)) == 0.0  # a single matrix gives a scalar angle
+
+
+@pytest.mark.parametrize("inertia", [[0.0, 1e-3, 1e-3], [1e-3, -1e-3, 1e-3]])
+def test_a_moment_of_inertia_that_is_not_positive_is_refused(inertia):
+    """The constructor (public API, not only the config schema) refuses a principal moment
+    that is zero or negative: MuJoCo would integrate a body that does not turn."""
+    with pytest.raises(ValueError, match="robot.inertia: moments must be positive"):
+        Robot(anchors=[[-0.2, 0.2, 0.3], [0.2, 0.2, 0.3], [0.0, -0.2, 0.3]],
+              attachments=[[-0.02, 0.02, 0.0], [0.02, 0.02, 0.0], [0.0, -0.02, 0.0]],
+              mass=0.5, inertia=inertia)

@@ -1,7 +1,6 @@
 """Outputs that must not change bytes under solver noise (issue 13): values written at their
 quantity's resolution, classifications with a margin, near-ties reported as near-ties."""
 
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -11,9 +10,9 @@ from cablefk import files
 from cablefk.physics import statics, uniqueness
 from cablefk.report import exact_fk, validation, verify
 
-from .conftest import paper_robot
+from .conftest import TOLERANCES, paper_robot
 
-SPEC = verify.load_spec(Path(__file__).parents[1] / "workflow" / "data" / "tolerances.yaml")
+SPEC = verify.load_spec(TOLERANCES)
 
 
 # --------------------------------------------------------------------------- resolutions

@@ -317,3 +317,21 @@ def test_validate_rest_poses_finds_agreement_and_flags_a_wrong_pose():
     assert res["position_error_m"][1] == pytest.approx(1e-3, rel=1e-3)
     with pytest.raises(ValueError, match="poses"):
         statics.validate_rest_poses(robot, ref_lengths, np.full((2, 6), np.nan), tensions)
+
+
+@given(st.integers(1, 8), st.integers(0, 2**32 - 1), st.floats(1e-6, 1e3))
+@settings(max_examples=50, deadline=None)
+def test_eq5_constraint_jacobian_helpers_equal_numpys_to_the_bit(n, seed, scale):
+    """SLSQP's constraint callbacks use their own row-wise cross product and norm (for speed):
+    they must give numpy's results exactly, so no equilibrium moves by a bit."""
+    rng = np.random.default_rng(seed)
+    a, b = rng.normal(size=(n, 3)) * scale, rng.normal(size=(n, 3))
+    assert np.array_equal(statics._cross_rows(a, b), np.cross(a, b))
+    robot, pose = paper_robot(), np.r_[rng.normal(0, 0.05, 3), rng.uniform(-0.5, 0.5, 3)]
+    problem = statics._Eq5(robot, robot.ik(pose) + 1e-3)
+    rb = robot.attachments @ rotation(pose[3:]).T
+    d = pose[:3] + rb - robot.anchors
+    u = d / np.linalg.norm(d, axis=1)[:, None]
+    assert np.array_equal(problem.fun(pose), robot.ik(pose) + 1e-3 - np.linalg.norm(d, axis=1))
+    assert np.array_equal(problem.jac(pose), -np.hstack(
+        [u, np.cross(rb, u) @ statics.euler_rate_matrix(pose[3:])]))

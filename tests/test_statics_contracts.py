@@ -63,3 +63,29 @@ def test_wrench_residual_is_the_norm_of_its_documented_wrench(name):
         force[2] -= robot.weight
         expected = np.sqrt(force @ force + moment @ moment)
         assert statics.wrench_residual(robot, pose, tension) == pytest.approx(expected, rel=1e-12)
+
+
+# ------------------------------------------------ round 4 (fresh planted bugs, 2026-12-22)
+@pytest.mark.parametrize("reflection", [np.diag([1.0, 1.0, -1.0]),
+                                        np.array([[0.0, 1, 0], [1, 0, 0], [0, 0, 1]])])
+def test_a_reflection_is_not_a_rotation(reflection):
+    """An orthogonal matrix with determinant -1 mirrors the end-effector: refused, as any
+    matrix that is not a rotation is."""
+    robot = paper_robot()
+    with pytest.raises(ValueError, match=r"R: not a rotation matrix"):
+        statics.lowest_point_fixed_orientation(robot, np.full(robot.n_cables, 1.2),
+                                               reflection, backend="clarabel")
+
+
+def test_rest_pose_tension_error_is_the_largest_per_cable_difference():
+    """``validate_rest_poses``: ``tension_error_n`` is the largest per-cable difference, so
+    one cable 0.5 N off gives 0.5 N (not spread over the cables)."""
+    robot = paper_robot()
+    lengths = np.full(robot.n_cables, 1.0)
+    eq = statics.lowest_equilibrium(robot, lengths, starts=4, seed=0)
+    sim = eq.tension.copy()
+    sim[int(np.argmax(sim))] += 0.5
+    out = statics.validate_rest_poses(robot, lengths[None], eq.pose[None], sim[None],
+                                      solver=statics.socp_solver(robot, "clarabel"))
+    assert out["tension_error_n"][0] == pytest.approx(0.5, abs=1e-3)
+    assert out["position_error_m"][0] < 1e-6

@@ -9,6 +9,8 @@ length set with two all-taut minima 2.66 mm apart in height (tests/test_statics_
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -312,3 +314,72 @@ def test_the_summary_rows_are_those_of_the_committed_tables():
     near = wider.set_index("id").loc["releases_near_match_tol", "quantity"]
     assert near == ("releases at rest within a factor 3 of the match tolerance of a minimum "
                     "(near-ties)")
+
+
+# ------------------------------------------------ round 4 (fresh planted bugs, 2026-12-22)
+def _with_minima(minima: np.ndarray):
+    """``statics.lowest_equilibrium`` standing in: the real result for LENGTHS, its minima
+    replaced by ``minima`` (k, 6), lowest first."""
+    real = statics.lowest_equilibrium
+
+    def stand_in(*args, **kwargs):
+        eq = real(*args, **kwargs)
+        return dataclasses.replace(eq, pose=minima[0], minima=minima,
+                                   n_local_minima=len(minima),
+                                   minima_counts=np.ones(len(minima), int))
+
+    return stand_in
+
+
+def _row_with_minima(monkeypatch, minima: np.ndarray,
+                     settings: uniqueness.UniquenessSettings) -> dict:
+    """The study row of LENGTHS with eq. 5's minima replaced by ``minima`` (k, 6)."""
+    monkeypatch.setattr(uniqueness.statics, "lowest_equilibrium", _with_minima(minima))
+    return uniqueness.study_length_set(uneven_robot(), LENGTHS, np.random.SeedSequence(3),
+                                       settings, statics.StaticsParams(), settler=None)
+
+
+def test_lowest_in_workspace_is_about_the_lowest_minimum_only(monkeypatch):
+    """``lowest_in_workspace``: the *lowest* minimum has every angle within the workspace
+    angle; another minimum inside does not make it so."""
+    tilted = np.array([0.0, 0.0, 0.10, 0.7, 0.0, 0.0])  # the lowest, 0.7 rad about x
+    level = np.array([0.0, 0.0, 0.11, 0.0, 0.1, 0.0])  # higher, inside
+    settings = uniqueness.UniquenessSettings(starts=2, releases=0, workspace_angle=0.5)
+    for minima, lowest_inside in ((np.array([tilted, level]), False),
+                                  (np.array([level, tilted]), True)):
+        row = _row_with_minima(monkeypatch, minima, settings)
+        assert row["n_minima_in_workspace"] == 1
+        assert row["lowest_in_workspace"] is lowest_inside
+
+
+def test_a_rest_near_the_match_tolerance_of_the_higher_minimum_is_a_near_tie(reference):
+    """A release that rests 0.8 match_tol from the *other* (higher) minimum is classified
+    "at another minimum" by comparing that distance with match_tol, so it is a near-tie of
+    that classification (``match_margin``: within the factor either side)."""
+    from .test_workspace import _FixedSettler
+
+    params = statics.StaticsParams(start_angle=np.pi, minima_tol=5e-3)  # as ``reference``
+    settings = uniqueness.UniquenessSettings(starts=SETTINGS.starts, releases=2)
+    assert reference.n_local_minima == 2
+    rest = reference.minima[1].copy()
+    rest[0] += 0.8 * settings.match_tol
+    row = uniqueness.study_length_set(uneven_robot(), LENGTHS, np.random.SeedSequence(3),
+                                      settings, params, settler=_FixedSettler(rest))
+    assert row["n_release_at_other_minimum"] == 2
+    assert row["n_release_near_match_tol"] == 2
+
+
+def test_the_lowest_position_is_unique_when_tied_minima_share_the_com_within_minima_tol(
+        monkeypatch):
+    """``lowest_position_unique``: the minima tied in height with the lowest all have their
+    COM within ``minima_tol`` (the pose tolerance, 0.1 mm) of its COM, however far they turn;
+    the height tolerance (1e-7 m) decides only which minima tie."""
+    lowest = np.array([0.0, 0.0, 0.10, 0.0, 0.0, 0.0])
+    turned = np.array([5e-6, 0.0, 0.10, 0.3, 0.0, 0.0])  # tied, COM 5 um away, turned
+    far = np.array([5e-4, 0.0, 0.10, 0.3, 0.0, 0.0])  # tied, COM 0.5 mm away
+    settings = uniqueness.UniquenessSettings(starts=2, releases=0)
+    for minima, unique in ((np.array([lowest, turned]), True),
+                           (np.array([lowest, far]), False)):
+        row = _row_with_minima(monkeypatch, minima, settings)
+        assert row["n_tied_lowest"] == 2
+        assert row["lowest_position_unique"] is unique

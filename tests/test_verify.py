@@ -17,14 +17,7 @@ from hypothesis import strategies as st
 from cablefk import files
 from cablefk.report import verify
 
-from .conftest import REPO
-
-SPEC_PATH = REPO / "workflow" / "data" / "tolerances.yaml"
-
-
-@pytest.fixture(scope="module")
-def spec() -> verify.Spec:
-    return verify.load_spec(SPEC_PATH)
+from .conftest import TOLERANCES
 
 
 def table(**columns) -> pd.DataFrame:
@@ -209,7 +202,7 @@ def test_cli_against_git_head_and_a_folder(tmp_path):
     subprocess.run([*git, "init", "-q"], check=True)
     subprocess.run([*git, "add", "-A"], check=True)
     subprocess.run([*git, "commit", "-qm", "outputs"], check=True)
-    args = ["--spec", str(SPEC_PATH), "--ours", str(repo)]
+    args = ["--spec", str(TOLERANCES), "--ours", str(repo)]
     assert verify.main(args) == 0
     changed = base()
     changed.loc[0, "max_error_mm"] *= 1.05  # one regenerated number moved by 5 %
@@ -222,7 +215,7 @@ def test_cli_against_git_head_and_a_folder(tmp_path):
 def test_cli_names_the_file_that_differs(tmp_path, capsys):
     repo = write_tree(tmp_path / "ours", {"reports/t.csv": base()}, {})
     ref = write_tree(tmp_path / "ref", {"reports/t.csv": base().assign(n=[10.0, 21.0])}, {})
-    status = verify.main(["--spec", str(SPEC_PATH), "--ours", str(repo), "--against", str(ref)])
+    status = verify.main(["--spec", str(TOLERANCES), "--ours", str(repo), "--against", str(ref)])
     out = capsys.readouterr().out
     assert status == 1
     assert "differs     reports/t.csv" in out
@@ -404,12 +397,12 @@ def test_an_extra_or_a_missing_file_fails_verify(tmp_path, which):
         write_tree(ours, {"reports/t.csv": base()}, {})
         write_tree(ref, {"reports/t.csv": base()}, {})
         write_tree(ours if which == "new" else ref, {}, {name: data})
-        spec = verify.load_spec(SPEC_PATH)
+        spec = verify.load_spec(TOLERANCES)
         results = verify.compare_trees(verify.DirTree(ours, ["reports", "figures"]),
                                        verify.DirTree(ref, ["reports", "figures"]), spec)
         (res,) = [r for r in results if r.name == name]
         assert res.status == which and res.failed
-        args = ["--spec", str(SPEC_PATH), "--ours", str(ours), "--against", str(ref)]
+        args = ["--spec", str(TOLERANCES), "--ours", str(ours), "--against", str(ref)]
         assert verify.main(args) == 1
 
 
@@ -481,7 +474,7 @@ def test_cli_defaults_to_the_current_folder_and_needs_a_spec(tmp_path, monkeypat
     write_tree(tmp_path / "ours", {"reports/t.csv": base()}, {})
     write_tree(tmp_path / "ref", {"reports/t.csv": base()}, {})
     monkeypatch.chdir(tmp_path / "ours")
-    assert verify.main(["--spec", str(SPEC_PATH), "--against", str(tmp_path / "ref")]) == 0
+    assert verify.main(["--spec", str(TOLERANCES), "--against", str(tmp_path / "ref")]) == 0
     assert "all 1 compared files reproduced" in capsys.readouterr().out
     with pytest.raises(SystemExit):
         verify.main(["--against", str(tmp_path / "ref")])
@@ -542,7 +535,7 @@ def test_every_missing_or_extra_row_and_column_is_listed_with_its_reason(spec):
 def test_a_files_own_unit_tolerance_comes_before_the_global_one():
     """tolerances.yaml: `units` under a file give tolerances "for this file only", ahead of
     the global units (offmanifold.csv is written in 0.1 um steps: 2e-4 mm, not 1e-4)."""
-    spec = verify.load_spec(SPEC_PATH)
+    spec = verify.load_spec(TOLERANCES)
     own = spec.file_spec("reports/offmanifold.csv")
     assert spec.tolerance(own, "mae_mm", "x", None) == verify.Tolerance(rtol=1e-5, atol=2e-4)
     assert spec.tolerance(verify.FileSpec(), "mae_mm", "x", None) == \
@@ -557,7 +550,7 @@ def test_a_files_own_unit_tolerance_comes_before_the_global_one():
 
 def test_only_names_a_file_our_tree_lacks_as_missing(tmp_path):
     """make verify ONLY=...: a named file the partial rebuild did not write is missing."""
-    spec = verify.load_spec(SPEC_PATH)
+    spec = verify.load_spec(TOLERANCES)
     ours, committed = tmp_path / "ours", tmp_path / "committed"
     for root in (ours, committed):
         (root / "reports").mkdir(parents=True)

@@ -31,6 +31,7 @@ its largest log-validity), about ten times faster.
 
 from __future__ import annotations
 
+import functools
 import json
 import math
 import time
@@ -41,7 +42,7 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from threadpoolctl import threadpool_limits
+from threadpoolctl import ThreadpoolController
 
 from cablefk.learn import kernel as _kernel
 from cablefk.learn.estimator import RegressorBase, validate_data
@@ -57,6 +58,13 @@ _CHUNK = 4096
 
 #: Normalising sums below this are treated as underflow and recomputed with a shift.
 _TINY = 1e-280
+
+
+@functools.lru_cache(maxsize=1)
+def _blas_controller() -> ThreadpoolController:
+    """The process's BLAS thread pools, found once: a fresh ``threadpool_limits`` scans every
+    loaded library again (~6 ms, more than a small fit)."""
+    return ThreadpoolController()
 
 
 class LoLiMoTRegressor(RegressorBase):
@@ -154,7 +162,7 @@ class LoLiMoTRegressor(RegressorBase):
         t0 = time.perf_counter()
         # Growth makes many small BLAS calls ((N, p + 1) products): threads only add
         # contention there (measured ~8x slower on a shared 2-core machine), so one thread.
-        with threadpool_limits(limits=1, user_api="blas"):
+        with _blas_controller().limit(limits=1, user_api="blas"):
             self.stop_reason_ = grower.grow(int(self.n_neurons), stop)
         # Wall time to reach each count (s), in memory only: never saved (bytes must repeat).
         self.growth_seconds_ = [t - t0 for t in grower.clock]

@@ -71,10 +71,13 @@ def _from_nested_override(parts: tuple[Any, ...], overrides: Any) -> bool:
 
 def _override_hint(key: str) -> str:
     section, _, rest = key.partition(".")
+    inner = "..."  # the file's YAML, nested as deep as the key: 'figures: {a: {b: ...}}'
+    for part in reversed(rest.split(".")):
+        inner = f"{{{part}: {inner}}}"
     return (f"; Snakemake reads the values inside a nested --config override "
             f"(--config \"{section}={{...}}\") as text, so a number given there arrives as a "
             f"string: write the override in a file instead (--configfile over.yaml with "
-            f"'{section}: {{{rest}: ...}}')")
+            f"'{section}: {inner}')")
 
 
 def _hint(error: jsonschema.ValidationError) -> str:
@@ -85,7 +88,9 @@ def _hint(error: jsonschema.ValidationError) -> str:
             float(value)
         except ValueError:
             return ""
-        if "e" in value.lower() and "." not in value:
+        # YAML 1.1 reads 1e-10 and 1.5e3 (no decimal point or no exponent sign) as text;
+        # a number YAML would read (1.5e-3) was quoted
+        if "e" in value.lower() and not isinstance(yaml.safe_load(value), float):
             return (f"; YAML reads {value} as a string: write the number with a decimal point "
                     "and a signed exponent (e.g. 1.0e-10 for 1e-10)")
         return "; a quoted number is a string: remove the quotes"

@@ -963,10 +963,55 @@ static PyObject *py_solve_one(PyObject *self, PyObject *args) {
     return Py_BuildValue("(NNNdiN)", pose, ten, taut, res, code, extra);
 }
 
+/* refine(setup, p0 (6,), L (n,), guess (n,) float 0/1, iters) -> (kkt, ok, strict, c (3,),
+ * R (3, 3), lam (n,), active (n,) bool): one start's refinement as solve_one runs it
+ * (refine_kkt, then the second-order test where a KKT point was reached), exposed so tests can
+ * compare it with kkt.refine start by start (every other step of solve_one is a choice among
+ * these). */
+static PyObject *py_refine(PyObject *self, PyObject *args) {
+    PyObject *cap, *o[3];
+    int iters;
+    if (!PyArg_ParseTuple(args, "OOOOi", &cap, &o[0], &o[1], &o[2], &iters)) return NULL;
+    const Setup *S = get_setup(cap);
+    if (S == NULL) return NULL;
+    static const char *names[] = {"pose", "lengths", "guess"};
+    PyArrayObject *a[3];
+    for (int i = 0; i < 3; i++)
+        if (!get_array(o[i], 1, names[i], &a[i])) return NULL;
+    int n = S->n;
+    if (PyArray_DIM(a[0], 0) != 6 || PyArray_DIM(a[1], 0) != n || PyArray_DIM(a[2], 0) != n ||
+        iters < 0) {
+        PyErr_SetString(PyExc_ValueError, "pose, lengths, guess: shapes do not fit the robot");
+        return NULL;
+    }
+    const double *g = PyArray_DATA(a[2]);
+    int guess[MAXN];
+    for (int i = 0; i < n; i++) guess[i] = g[i] != 0.0;
+    Refined f;
+    refine_kkt(S, PyArray_DATA(a[0]), PyArray_DATA(a[1]), guess, iters, NULL, &f);
+    int ok = accepted(S, &f);
+    npy_intp d3 = 3, d33[2] = {3, 3}, dn = n;
+    PyObject *c = PyArray_SimpleNew(1, &d3, NPY_DOUBLE);
+    PyObject *R = PyArray_SimpleNew(2, d33, NPY_DOUBLE);
+    PyObject *lam = PyArray_SimpleNew(1, &dn, NPY_DOUBLE);
+    PyObject *act = PyArray_SimpleNew(1, &dn, NPY_BOOL);
+    if (c == NULL || R == NULL || lam == NULL || act == NULL) {
+        Py_XDECREF(c); Py_XDECREF(R); Py_XDECREF(lam); Py_XDECREF(act);
+        return NULL;
+    }
+    memcpy(PyArray_DATA((PyArrayObject *)c), f.c, sizeof(f.c));
+    memcpy(PyArray_DATA((PyArrayObject *)R), f.R, sizeof(f.R));
+    memcpy(PyArray_DATA((PyArrayObject *)lam), f.lam, n * sizeof(double));
+    npy_bool *ab = PyArray_DATA((PyArrayObject *)act);
+    for (int i = 0; i < n; i++) ab[i] = f.active[i] != 0;
+    return Py_BuildValue("(iiiNNNN)", f.kkt, ok, f.kkt ? f.strict : 0, c, R, lam, act);
+}
+
 static PyMethodDef methods[] = {
     {"make_setup", py_make_setup, METH_VARARGS, "Robot and solver constants (a capsule)."},
     {"solve", py_solve, METH_VARARGS, "Exact FK of a batch (see cablefk.physics.exact)."},
     {"solve_one", py_solve_one, METH_VARARGS, "Exact FK of one length set."},
+    {"refine", py_refine, METH_VARARGS, "One start's refinement (for tests)."},
     {NULL, NULL, 0, NULL}};
 
 static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_exactfk",

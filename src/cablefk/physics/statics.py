@@ -539,10 +539,13 @@ class _Eq5:
     def __init__(self, robot: Robot, lengths: FloatArray) -> None:
         self.a, self.b, self.lengths = robot.anchors, robot.attachments, lengths
 
+    # SLSQP calls these a few thousand times a solve. np.linalg.norm and np.cross spend most
+    # of their time checking and moving axes; the expressions below are theirs, operation for
+    # operation (the same floating-point results), without that overhead.
     def _geometry(self, v: FloatArray) -> tuple:
         rb = self.b @ rotation(v[3:]).T
         d = v[:3] + rb - self.a  # (n, 3) anchor -> attachment
-        return rb, d, np.linalg.norm(d, axis=1)
+        return rb, d, np.sqrt(np.add.reduce(d * d, axis=1))
 
     def fun(self, v: FloatArray) -> FloatArray:
         return self.lengths - self._geometry(v)[2]
@@ -550,7 +553,16 @@ class _Eq5:
     def jac(self, v: FloatArray) -> FloatArray:
         rb, d, dist = self._geometry(v)
         u = d / dist[:, None]
-        return -np.hstack([u, np.cross(rb, u) @ euler_rate_matrix(v[3:])])
+        return -np.hstack([u, _cross_rows(rb, u) @ euler_rate_matrix(v[3:])])
+
+
+def _cross_rows(a: FloatArray, b: FloatArray) -> FloatArray:
+    """Row-wise cross products of two ``(n, 3)`` arrays, as ``np.cross`` computes them."""
+    out = np.empty_like(a)
+    out[:, 0] = a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1]
+    out[:, 1] = a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2]
+    out[:, 2] = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+    return out
 
 
 _GRAD_Z = np.array([0.0, 0.0, 1.0, 0.0, 0.0, 0.0])

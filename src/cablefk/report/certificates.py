@@ -52,7 +52,9 @@ def _pct(part: int, whole: int) -> float:
 
 
 def summary(table: pd.DataFrame) -> pd.DataFrame:
-    """The dataset's certificates in one table: ``quantity, count, share_pct, value_um``."""
+    """The dataset's certificates in one table: ``quantity, count, share_pct, value_um``
+    (shares of all samples; the gap quantiles over the solved ones; the local-minima row's
+    value the largest height above the certified bound among them)."""
     if table.empty:
         raise ValueError("certificates: no converged sample to certify")
     n = len(table)

@@ -118,7 +118,8 @@ class Spec:
 
     def tolerance(self, fspec: FileSpec, column: str, row_key: str, unit: str | None) -> Tolerance:
         """The tolerance of one cell (first match: file column, file row, counts, the file's
-        unit, unit)."""
+        unit, unit). Of the units, the one the column's name states (``error_mm``) comes
+        before the row's ``unit`` column, which may describe another column."""
         if column in fspec.columns:
             return fspec.columns[column]
         for pattern, tol in fspec.rows:
