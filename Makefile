@@ -61,7 +61,8 @@ reproduce: $(STAMP)
 	$(BIN)/snakemake --cores 1 --configfile config.yaml --report reports/report.html
 
 # Two tiers: `make test-fast` runs the unit and property tests (not the smoke pipeline runs,
-# marked slow); `make test` runs lint, then everything, and requires the compiled FK kernel
+# marked slow, nor the further cases and costlier checks marked extended: tests/conftest.py's
+# fast_tier_runs); `make test` runs lint, then everything, and requires the compiled FK kernel
 # (CABLEFK_REQUIRE_EXTENSION=1: here a C compiler is part of the set-up), as .ci/run does.
 # Did the rebuild reproduce the committed results? Compares reports/ and figures/ with git
 # HEAD (REV=<revision>, or AGAINST=<folder> holding reports/ and figures/) within the
@@ -96,7 +97,7 @@ test-sweep: $(STAMP)
 # threads at collection (tests/conftest.py), keep the second core busy.
 TEST_JOBS ?= 2
 test-fast: $(STAMP)
-	$(BIN)/python -m pytest -q -m "not slow" $(if $(filter-out 1,$(TEST_JOBS)),-n $(TEST_JOBS))
+	$(BIN)/python -m pytest -q -m "not slow and not extended" $(if $(filter-out 1,$(TEST_JOBS)),-n $(TEST_JOBS))
 
 # The smoke pipeline through workflow/profiles/slurm on a real single-node SLURM that
 # tests/slurm/single_node.sh brings up (as root; it installs Debian's SLURM if missing) and

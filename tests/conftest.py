@@ -88,6 +88,21 @@ def uneven_robot() -> Robot:
 ROBOTS = {"paper": paper_robot, "three_cable": three_cable_robot, "uneven": uneven_robot}
 
 
+def fast_tier_runs(fast, values):
+    """Parameters ``values`` of a costly test (>= ~0.1 s a case) of which ``fast`` alone runs
+    in the fast tier (`make test-fast`); the others, the same check on other cases, are marked
+    ``extended``: `make test` and `make mutation` run them, the fast tier leaves them out (it
+    keeps every test function once and stays within its 20 s)."""
+    if fast not in values:
+        raise ValueError(f"fast_tier_runs: {fast!r} is not among {values!r}")
+    return [v if v == fast else pytest.param(v, marks=pytest.mark.extended) for v in values]
+
+
+#: The robots, the uneven one alone in the fast tier (it breaks the paper robot's symmetries:
+#: anchors at four heights, attachments above and below the COM).
+ROBOTS_FAST_UNEVEN = fast_tier_runs("uneven", sorted(ROBOTS))
+
+
 @pytest.fixture(params=sorted(ROBOTS), ids=sorted(ROBOTS))
 def any_robot(request) -> Robot:
     """The paper's robot and two others (a 3-cable one, one with anchors at different heights)."""

@@ -34,9 +34,8 @@ def imports_of(path: Path) -> set[str]:
         elif isinstance(node, ast.ImportFrom) and node.module and node.module.startswith("cablefk"):
             found.add(node.module)
             found |= {f"{node.module}.{a.name}" for a in node.names}
-    modules = {module_name(p) for p in PACKAGE.rglob("*.py")}
     # The top-level package only re-exports lazily; importing it ties no stage to another.
-    return {m for m in found if m in modules} - {module_name(path), "cablefk"}
+    return {m for m in found if m in MODULES} - {module_name(path), "cablefk"}
 
 
 def stage_of(module: str) -> str:
@@ -44,7 +43,10 @@ def stage_of(module: str) -> str:
     return parts[1] if len(parts) > 1 else "cablefk"
 
 
-GRAPH = {module_name(p): imports_of(p) for p in sorted(PACKAGE.rglob("*.py"))}
+# The package's files, listed once (collection runs in every test worker).
+FILES = sorted(PACKAGE.rglob("*.py"))
+MODULES = frozenset(module_name(p) for p in FILES)
+GRAPH = {module_name(p): imports_of(p) for p in FILES}
 
 
 def test_there_is_a_package_to_check():

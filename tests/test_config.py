@@ -137,9 +137,30 @@ INTEGERS = [p for p in NUMBERS if p[:2] != ("statics", "clarabel")
             and "integer" in str(schema_at(p).get("type"))]
 
 
-# nan in the fast tier; the infinities (the same check, ~1 s each) in `make test`.
-@pytest.mark.parametrize("bad", [float("nan"), pytest.param(float("inf"), marks=pytest.mark.slow),
-                                 pytest.param(-float("inf"), marks=pytest.mark.slow)],
+def with_values(cfg: dict, paths: list[tuple], value_of) -> dict:
+    """``cfg`` with the value at each of ``paths`` replaced by ``value_of(old value)``."""
+    out = copy.deepcopy(cfg)
+    for path in paths:
+        node = out
+        for key in path[:-1]:
+            node = node[key]
+        node[path[-1]] = value_of(node[path[-1]])
+    return out
+
+
+def test_every_number_refuses_nan_naming_its_key():
+    """Every number set to NaN at once (one validation, the fast tier's form of the test
+    below): the problems name each key."""
+    lines = config.problems(with_values(load_repo_config(), NUMBERS, lambda _: float("nan")))
+    named = {line.split(": nan is not a finite")[0] for line in lines
+             if ": nan is not a finite" in line}
+    assert len(NUMBERS) > 100
+    assert sorted(config.key_path(p) for p in NUMBERS if config.key_path(p) not in named) == []
+
+
+# One key at a time (~1 s for each value: a validation per number) in `make test`.
+@pytest.mark.extended
+@pytest.mark.parametrize("bad", [float("nan"), float("inf"), -float("inf")],
                          ids=["nan", "inf", "-inf"])
 def test_every_number_refuses_nan_and_infinity(bad):
     cfg = load_repo_config()
@@ -150,6 +171,16 @@ def test_every_number_refuses_nan_and_infinity(bad):
             config.validate(with_value(cfg, path, bad))
 
 
+def test_every_count_refuses_a_decimal_point_naming_its_key():
+    """Every count written with a decimal point at once (the fast tier's form of the test
+    below): the problems name each key."""
+    lines = config.problems(with_values(load_repo_config(), INTEGERS, float))
+    named = {line.split(": ")[0] for line in lines if "is not of type 'integer'" in line}
+    assert len(INTEGERS) > 40
+    assert sorted(config.key_path(p) for p in INTEGERS if config.key_path(p) not in named) == []
+
+
+@pytest.mark.extended
 def test_every_count_refuses_a_decimal_point():
     cfg = load_repo_config()
     assert len(INTEGERS) > 40

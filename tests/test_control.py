@@ -28,7 +28,7 @@ from cablefk.control.loop import (
 )
 from cablefk.control.path import Helix, PathOutsideWorkspace
 
-from .conftest import ROBOTS, paper_robot
+from .conftest import ROBOTS, ROBOTS_FAST_UNEVEN, paper_robot
 
 #: Gradient of the objective (the height): exact, so SLSQP need not difference it.
 _DZ = np.array([0.0, 0.0, 1.0, 0.0, 0.0, 0.0])
@@ -143,7 +143,7 @@ def test_speed_saturation_and_derivative():
 
 
 # ----------------------------------------------------------------------------- the loop
-@pytest.mark.parametrize("name", sorted(ROBOTS))
+@pytest.mark.parametrize("name", ROBOTS_FAST_UNEVEN)
 def test_perfect_feedback_converges_to_a_constant_target(name):
     robot = point_mass_robot(ROBOTS[name]())
     start, target = centre_below(robot, 0.2), centre_below(robot, 0.17) + [0.02, -0.015, 0.0]

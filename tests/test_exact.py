@@ -20,7 +20,7 @@ from cablefk.model.robot import Robot
 from cablefk.physics import exact
 from cablefk.physics.statics import lowest_equilibrium
 from cablefk.report import exact_fk
-from tests.conftest import ROBOTS, paper_robot
+from tests.conftest import ROBOTS, ROBOTS_FAST_UNEVEN, paper_robot
 
 REFERENCE = Path(__file__).parent / "data" / "reference_equilibria.csv"
 UM = 1e-6  # m
@@ -52,7 +52,7 @@ def _model(name: str) -> FKModel:
     return FKModel(8, "trilateration+lengths", robot).fit(L[keep], out["pose"][keep])
 
 
-@pytest.mark.parametrize("name", sorted(ROBOTS))
+@pytest.mark.parametrize("name", ROBOTS_FAST_UNEVEN)
 def test_solve_equals_multistart_on_and_off_the_manifold(name):
     model, robot = _model(name), ROBOTS[name]()
     rng = np.random.default_rng(2)
@@ -135,7 +135,7 @@ def test_estimate_in_the_wrong_basin_still_returns_the_lower_minimum():
 
 
 @pytest.mark.skipif(exact.BACKEND != "c", reason="the compiled extension is not built")
-@pytest.mark.parametrize("name", sorted(ROBOTS))
+@pytest.mark.parametrize("name", ROBOTS_FAST_UNEVEN)
 def test_compiled_path_equals_the_numpy_fallback(name):
     robot = ROBOTS[name]()
     rng = np.random.default_rng(8)
@@ -302,7 +302,7 @@ def test_lengths_too_short_for_the_rigid_ee_are_proved_infeasible():
     assert _model("paper").solve(L).status == "infeasible"
 
 
-@pytest.mark.parametrize("name", sorted(ROBOTS))
+@pytest.mark.parametrize("name", ROBOTS_FAST_UNEVEN)
 def test_no_pose_fits_never_claims_a_reachable_length_set(name):
     from cablefk.physics.balls import no_pose_fits
 

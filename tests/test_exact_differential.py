@@ -57,7 +57,7 @@ import pytest
 from cablefk.model.robot import Robot, rotation, rotation_angle
 from cablefk.physics import exact
 from cablefk.physics.balls import lowest_point_in_balls, outer_radii
-from tests.conftest import ROBOTS
+from tests.conftest import ROBOTS, ROBOTS_FAST_UNEVEN, fast_tier_runs
 
 pytestmark = pytest.mark.skipif(exact.BACKEND != "c", reason="the compiled extension is not built")
 
@@ -223,7 +223,7 @@ def test_trap_queries_reach_the_lower_minimum_on_both_paths():
     assert np.mean(c["pose"][:, 2] < high[:, 2] - 1e-9) > 0.5
 
 
-@pytest.mark.parametrize("name", sorted(ROBOTS))
+@pytest.mark.parametrize("name", ROBOTS_FAST_UNEVEN)
 def test_random_queries_agree_seeded_subset(name):
     robot = ROBOTS[name]()
     L, est = random_queries(robot, 200, seed=2400 + sorted(ROBOTS).index(name), tight=4)
@@ -239,7 +239,7 @@ def _light(robot: Robot, mass: float = 1e-6) -> Robot:
                  inertia=np.asarray(robot.inertia) * mass / robot.mass, gravity=robot.gravity)
 
 
-@pytest.mark.parametrize("name", ["paper", "uneven"])
+@pytest.mark.parametrize("name", fast_tier_runs("uneven", ["paper", "uneven"]))
 def test_a_1_mg_robot_has_the_answers_of_the_heavy_one_on_both_paths(name):
     heavy = ROBOTS[name]()
     light = _light(heavy)
@@ -308,7 +308,7 @@ def refine_one_each(robot: Robot, starts: np.ndarray, L: np.ndarray, guess: np.n
             "taut": active & (lam > 1e-9 * robot.weight)}
 
 
-@pytest.mark.parametrize("name", sorted(ROBOTS))
+@pytest.mark.parametrize("name", ROBOTS_FAST_UNEVEN)
 def test_one_start_refinement_agrees_with_kkt_refine(name):
     """Each start refined alone, compiled (``_exactfk.refine``, what ``solve_one`` runs per
     start) against :func:`cablefk.physics.kkt.refine` with the same settings: the same

@@ -2,6 +2,7 @@
 
 import mujoco
 import numpy as np
+import pytest
 
 from cablefk.physics import sim
 from cablefk.report import diagram, mujoco_view, plots
@@ -20,6 +21,7 @@ def test_diagram_primitives_add_their_artists():
     plots.close(fig)
 
 
+@pytest.mark.extended
 def test_model_posed_rendered_or_drawn():
     robot = paper_robot()
     model = sim.build_model(robot, sim.SimParams())
@@ -90,6 +92,11 @@ def test_a_view_projects_world_points_and_crops_to_them():
     assert np.allclose(view.pixels([[0, 0, 0], [1, 0.5, 0]]), [[100, 50], [150, 25]])
     image, corner = view.crop([[0, 0, 0], [1, 0.5, 0]], margin=0.0)
     assert corner == (100, 25) and image.shape[:2] == (26, 51)
+
+
+# An offscreen render costs ~0.5 s here (software OpenGL): the renders run in make test.
+@pytest.mark.extended
+def test_a_render_looks_at_the_image_centre():
     robot = paper_robot()
     model = sim.build_model(robot, sim.SimParams())
     data = mujoco_view.data_at_pose(model, robot, np.array([0.01, -0.02, 0.08, 0, 0, 0]))

@@ -17,7 +17,7 @@ from cablefk.learn.features import FEATURE_SETS
 from cablefk.learn.fk import FKModel
 from cablefk.learn.lolimot import LoLiMoTRegressor
 
-from .conftest import ROBOTS
+from .conftest import ROBOTS, ROBOTS_FAST_UNEVEN
 
 #: The tests of the compiled path run where it is loaded: not where the extension did not
 #: build, nor where CABLEFK_NO_EXTENSION=1 asks for the numpy path on purpose.
@@ -67,7 +67,7 @@ def _numpy_predict(model: FKModel, L: np.ndarray) -> np.ndarray:
 
 @needs_kernel
 @pytest.mark.parametrize("features", FEATURE_SETS)
-@pytest.mark.parametrize("robot_name", sorted(ROBOTS))
+@pytest.mark.parametrize("robot_name", ROBOTS_FAST_UNEVEN)
 def test_compiled_query_equals_the_numpy_path(robot_name, features):
     model, L = _model(robot_name, features)
     assert model._query is not None

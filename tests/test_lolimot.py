@@ -264,6 +264,8 @@ def test_scikit_learn_sees_a_regressor_and_clones_it():
         1 - np.sum((y - fitted.predict(X)) ** 2) / np.sum((y - y.mean()) ** 2))
 
 
+# A fresh interpreter (~0.6 s): in make test.
+@pytest.mark.extended
 def test_loading_and_querying_a_model_does_not_import_scikit_learn(tmp_path):
     """scikit-learn costs ~1.4 s to import: a job that only loads a model must not pay it."""
     X, y = _sum2d(300)

@@ -26,7 +26,7 @@ def ring_robot(n: int) -> Robot:
                  inertia=[0.002, 0.002, 0.003])
 
 
-@pytest.mark.parametrize("n", [3, 5, 8])
+@pytest.mark.parametrize("n", [3, 5, pytest.param(8, marks=pytest.mark.extended)])
 def test_dataset_and_fk_model_for_n_cables(n):
     robot = ring_robot(n)
     sweeps = SweepParams(x=(-0.03, 0.03), y=(-0.03, 0.03), z=(0.1, 0.14),

@@ -52,6 +52,8 @@ def tiny_fk_model(robot, path) -> None:
                                                    rest.pose[ok]).save(path)
 
 
+# The README's examples end to end (~0.4 s): in make test.
+@pytest.mark.extended
 def test_the_library_examples_run(tmp_path, monkeypatch):
     blocks = library_examples()
     assert len(blocks) >= 2 and "from cablefk import" in blocks[0]

@@ -16,7 +16,7 @@ from scipy.optimize import minimize
 from cablefk.model.robot import Robot, rotation
 from cablefk.physics import sim
 
-from .conftest import paper_robot, three_cable_robot, uneven_robot
+from .conftest import ROBOTS, ROBOTS_FAST_UNEVEN, paper_robot, three_cable_robot, uneven_robot
 
 POS_TOL = 5e-5  # m: the goal, 0.05 mm
 ANG_TOL = np.radians(0.05)  # rad: the goal, 0.05 deg
@@ -171,10 +171,9 @@ def test_reference_equilibria_of_the_papers_robot():
             assert_same_pose(res.pose[k], table[k, 7:13])
 
 
-@pytest.mark.parametrize("make", [three_cable_robot, uneven_robot, paper_robot],
-                         ids=["three_cable", "uneven", "paper"])
-def test_settle_agrees_with_an_independent_optimiser(make):
-    robot = make()
+@pytest.mark.parametrize("name", ROBOTS_FAST_UNEVEN)
+def test_settle_agrees_with_an_independent_optimiser(name):
+    robot = ROBOTS[name]()
     lengths = random_lengths(robot, 5, seed=21)
     res = sim.settle_many(robot, lengths, continuation=False)
     assert res.converged.all()

@@ -261,7 +261,9 @@ def test_a_length_set_without_an_equilibrium_gives_an_empty_row_not_a_crash():
     assert all(np.isnan(row[k]) for k in measured), {k: row[k] for k in measured}
 
 
-@pytest.mark.parametrize("workers", [1, 2])
+# Two worker processes (~0.4 s) in make test; the fast tier has them in
+# test_workspace::test_uniqueness_study_is_independent_of_workers_and_counts_releases.
+@pytest.mark.parametrize("workers", [1, pytest.param(2, marks=pytest.mark.extended)])
 def test_the_study_table_is_one_study_row_per_set_with_its_child_seed(workers):
     """uniqueness_study's contract: one row per length set, ``set_id`` in input order, the
     lengths ``l1..ln`` after it, then the row of :func:`study_length_set` for that set and
