@@ -270,3 +270,25 @@ def test_certify_batch_on_several_workers_uses_a_pool_of_that_many(monkeypatch):
     assert seen == [(2, 4), (4, 4)]
     out3 = cm.certify_batch(robot, np.r_[L, L[:1]], params, workers=3, chunk=2)
     assert out3 == [1.0, 2.0, 3.0, 4.0, 1.0] and _Pool.made == [2, 3]
+
+
+# The paper robot's lengths of a pose 2 cm off centre, turned: the root gap is ~2e-9 m, so a
+# tolerance of 1e-9 needs branching and one of 1e-3 settles it at the root.
+_OFF_CENTRE = [0.5346721933205915, 0.5289345100249303, 0.5259377153706076, 0.5322223230959854]
+
+
+@pytest.mark.parametrize("tol, fit_tol", [(1e-9, 1e-3), (1e-3, 1e-10), (1e-9, 1e-9)])
+def test_a_certified_height_is_within_tol_of_its_bound_whatever_fit_tol_is(tol, fit_tol):
+    """``tol`` alone decides when the bounds meet (``fit_tol`` judges the fit of a pose to its
+    lengths): a certified or tied answer's gap is at most ``tol``, and the same lengths give
+    the same decision (the root or branching) at any ``fit_tol`` that lets the pose fit."""
+    robot = paper_robot()
+    params = cm.CertifyParams(tol=tol, fit_tol=fit_tol)
+    cert = cm.certify(robot, _OFF_CENTRE, params, spread=False)
+    assert cert.status in ("certified", "tied"), cert.reason
+    assert cert.gap <= tol, (cert.gap, tol, cert.reason)
+    same_fit = cm.certify(robot, _OFF_CENTRE, cm.CertifyParams(tol=tol, fit_tol=1e-7),
+                          spread=False)
+    assert (cert.status, cert.nodes, cert.reason) == (same_fit.status, same_fit.nodes,
+                                                      same_fit.reason)
+

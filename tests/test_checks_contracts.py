@@ -162,6 +162,22 @@ def test_the_anchors_message_gives_the_attachment_reach_above_the_highest_anchor
         "rest there; lower sweeps.z or raise robot.anchors"]
 
 
+def test_the_sweeps_bound_takes_the_largest_attachment_reach() -> None:
+    """Attachments of unequal reach (one 14 cm from the COM, the others ~1.4 cm): the COM can
+    rest as high as the highest anchor plus the largest reach, not the smallest or a mean."""
+    cfg = load_repo_config()
+    attachments = copy.deepcopy(cfg["robot"]["attachments"])
+    attachments[0] = [-0.10, 0.10, 0.0]
+    cfg["robot"]["attachments"] = attachments
+    top = (max(a[2] for a in cfg["robot"]["anchors"])
+           + float(np.linalg.norm(np.asarray(attachments, float), axis=1).max()))
+    below = float(np.nextafter(top, 0.0))
+    for z_high, refused in ((below, False), (top, True)):
+        cfg["sweeps"]["z"] = [-0.04, z_high]
+        found = list(checks.sweeps_below_the_anchors(cfg))
+        assert bool(found) is refused, (z_high, found)
+
+
 # ------------------------------------------------------------------ radius of gyration
 @pytest.mark.parametrize("mass, inertia, anchors", [
     (0.0, [0.001, 0.001, 0.001], None),                      # no mass (robot_builds says)

@@ -111,6 +111,19 @@ def test_a_duplicate_key_is_refused_with_the_documented_message(tmp_path: Path) 
                               "only the last value: remove one of them")
 
 
+@pytest.mark.parametrize("text, line, first", [
+    ("robot: {mass: 1, mass: 2}\n", 1, 1),                  # one flow mapping, one line
+    ("robot:\n  inertia: {a: 1, b: 2, a: 3}\n", 2, 2),
+    ("robot: {mass: 1,\n        mass: 2}\n", 2, 1)])        # a flow mapping over two lines
+def test_a_duplicate_key_on_one_line_is_refused(tmp_path: Path, text: str, line: int,
+                                                first: int) -> None:
+    """Keys are told apart by where they are written, not by their line alone."""
+    path = tmp_path / "dup.yaml"
+    path.write_text(text)
+    assert _refusal(path).startswith(f"{path}:{line}: duplicate key ")
+    assert f"(first at line {first})" in _refusal(path)
+
+
 def test_a_duplicate_key_after_an_unhashable_key_is_still_found(tmp_path: Path) -> None:
     """Every key of a mapping is checked, also those after one PyYAML cannot hash."""
     path = tmp_path / "dup.yaml"

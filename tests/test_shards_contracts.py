@@ -82,6 +82,26 @@ def test_too_few_kept_samples_are_refused_with_the_counts_and_the_fixes() -> Non
         "split sizes")
 
 
+@pytest.mark.parametrize("dropped", [[0, 1, 2, 3, 4], [5, 6, 7, 8, 9], [0, 2, 4, 6, 8], [9]])
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_the_split_draws_train_and_test_from_the_kept_rows_only(dropped: list[int],
+                                                               seed: int) -> None:
+    """Wherever the rows that are not kept sit, they are exactly the ``dropped`` rows; train
+    and test are ``n_train`` and ``n_test`` of the kept rows, the rest of them ``spare``."""
+    frame = pd.DataFrame({c: np.zeros(10) for c in dataset.columns(4)})
+    frame[[f"l{i}" for i in range(1, 5)]] = 0.5
+    frame["converged"] = ~np.isin(np.arange(10), dropped)
+    frame["status"], frame["split"] = "ok", ""
+    out = shards.assign_split(frame, shards.DatasetParams(shards=1, n_train=3, n_test=1),
+                              seed=seed, angle_limit_deg=45.0)
+    split = out["split"].to_numpy()
+    assert sorted(np.flatnonzero(split == "dropped")) == dropped
+    kept = ~np.isin(np.arange(10), dropped)
+    assert (split[kept] != "dropped").all()
+    assert ((split == "train").sum(), (split == "test").sum()) == (3, 1)
+    assert (split == "spare").sum() == kept.sum() - 4
+
+
 # ------------------------------------------------------------------ check_shards
 @pytest.mark.parametrize("n_sweeps", [1, 3])
 def test_no_shards_at_all_are_refused_naming_every_missing_sweep(n_sweeps: int) -> None:

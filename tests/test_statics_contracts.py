@@ -89,3 +89,20 @@ def test_rest_pose_tension_error_is_the_largest_per_cable_difference():
                                       solver=statics.socp_solver(robot, "clarabel"))
     assert out["tension_error_n"][0] == pytest.approx(0.5, abs=1e-3)
     assert out["position_error_m"][0] < 1e-6
+
+
+@pytest.mark.parametrize("start_angle, angle_bound, lim", [
+    (np.pi / 4, 0.1, 0.1),     # the bound is tighter: starts within it
+    (0.3, 1.0, 0.3),           # the start range is tighter
+    (0.3, None, 0.3)])         # unbounded
+def test_start_angles_lie_within_the_start_range_and_the_angle_bound(start_angle, angle_bound,
+                                                                      lim):
+    robot = paper_robot()
+    lengths = robot.ik(np.array([0.01, -0.02, 0.08, 0.0, 0.0, 0.0]))
+    params = statics.StaticsParams(start_angle=start_angle, angle_bound=angle_bound)
+    poses = statics._start_poses(robot, lengths, 64, np.random.default_rng(0), params,
+                                 np.zeros(3))
+    assert poses.shape == (64, 6) and np.array_equal(poses[0, 3:], np.zeros(3))
+    angles = np.abs(poses[1:, 3:])
+    assert angles.max() <= lim
+    assert angles.max() > 0.8 * lim  # the range is used, not a narrower one

@@ -172,18 +172,20 @@ class _UniqueKeyLoader(yaml.SafeLoader):
     value silently: a pasted block would override the intended one)."""
 
     def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict:
-        seen: dict[Any, int] = {}
+        seen: dict[Any, tuple[int, int]] = {}
         for key_node, _ in node.value:
             key = self.construct_object(key_node, deep=True)
-            line = key_node.start_mark.line + 1
+            # Where the key is written (line and column): two keys of one flow mapping
+            # ({mass: 1, mass: 2}) share a line.
+            at = (key_node.start_mark.line + 1, key_node.start_mark.column)
             try:
-                first = seen.setdefault(key, line)
+                first = seen.setdefault(key, at)
             except TypeError:  # an unhashable key: PyYAML's own error follows
                 continue
-            if first != line:
-                raise ConfigError(f"{self.name}:{line}: duplicate key {key!r} (first at line "
-                                  f"{first}); YAML keeps only the last value: remove one of "
-                                  "them")
+            if first != at:
+                raise ConfigError(f"{self.name}:{at[0]}: duplicate key {key!r} (first at line "
+                                  f"{first[0]}); YAML keeps only the last value: remove one "
+                                  "of them")
         return super().construct_mapping(node, deep=deep)
 
 

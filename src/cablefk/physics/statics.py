@@ -63,7 +63,8 @@ class StaticsParams:
     Attributes:
         starts: number of SLSQP starts of :func:`lowest_equilibrium`.
         start_angle: start orientations are drawn with each angle uniform in
-            ``[-start_angle, start_angle]``, rad.
+            ``[-start_angle, start_angle]``, rad (within ``angle_bound`` too when it is set:
+            a start outside the bounds would begin outside eq. 5's feasible box).
         angle_bound: bound on ``|alpha|, |beta|, |gamma|`` in eq. 5, rad; ``None`` = unbounded.
         ftol: SLSQP tolerance on the objective (height, m).
         maxiter: SLSQP iteration limit per start.
@@ -585,6 +586,9 @@ def _start_poses(robot: Robot, lengths: FloatArray, starts: int | ArrayLike,
                  rng: np.random.Generator, params: StaticsParams,
                  fallback: FloatArray) -> FloatArray:
     """``(m, 6)`` start poses: level first, then random angles, each at its SOCP lowest point.
+
+    Each random angle is uniform in ``[-lim, lim]``, ``lim = min(start_angle, angle_bound)``
+    (``start_angle`` when ``angle_bound`` is None).
 
     A start whose orientation admits no position falls back to the outer-ball lowest point
     (infeasible for the rigid EE, SLSQP copes).
