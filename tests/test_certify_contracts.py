@@ -21,7 +21,7 @@ import pytest
 
 from cablefk.physics import certify as cm
 
-from .conftest import paper_robot
+from .conftest import ROBOTS, paper_robot
 
 POSITIVE = ("tol", "rank_tol", "fit_tol", "max_seconds", "position_tol")
 
@@ -292,3 +292,21 @@ def test_a_certified_height_is_within_tol_of_its_bound_whatever_fit_tol_is(tol, 
     assert (cert.status, cert.nodes, cert.reason) == (same_fit.status, same_fit.nodes,
                                                       same_fit.reason)
 
+
+
+@pytest.mark.parametrize("name", sorted(ROBOTS))
+def test_the_com_box_holds_every_pose_that_fits_its_lengths(name):
+    """``x_box``'s COM part bounds every feasible COM: a pose with its lengths ``ik(pose)``
+    has its COM within ``L_i + |b_i|`` of each anchor (eq. 6's outer balls), and a hanging EE
+    with its attachments above the COM lies beyond ``L_i`` (about 1 pose in 8 here)."""
+    robot = ROBOTS[name]()
+    rng = np.random.default_rng(11)
+    a = robot.anchors
+    m = 300
+    pos = np.c_[rng.uniform(a[:, :2].min(0), a[:, :2].max(0), (m, 2)),
+                rng.uniform(a[:, 2].min() - 0.4, a[:, 2].min() - 0.02, m)]
+    poses = np.c_[pos, rng.uniform(-0.6, 0.6, (m, 3))]
+    program = cm._Program(robot)
+    for pose, L in zip(poses, robot.ik(poses), strict=True):
+        lo, hi = program.x_box(L)
+        assert (lo[:3] <= pose[:3]).all() and (pose[:3] <= hi[:3]).all(), (pose, L)

@@ -135,7 +135,9 @@ def test_estimate_in_the_wrong_basin_still_returns_the_lower_minimum():
 
 
 @pytest.mark.skipif(exact.BACKEND != "c", reason="the compiled extension is not built")
-@pytest.mark.parametrize("name", ROBOTS_FAST_UNEVEN)
+# Every robot in the fast tier (~0.08 s each): the paper robot's symmetric attachments give
+# the neutral minima whose representative the two paths must choose alike.
+@pytest.mark.parametrize("name", sorted(ROBOTS))
 def test_compiled_path_equals_the_numpy_fallback(name):
     robot = ROBOTS[name]()
     rng = np.random.default_rng(8)
