@@ -93,6 +93,7 @@ def fast_tier_runs(fast, values):
     in the fast tier (`make test-fast`); the others, the same check on other cases, are marked
     ``extended``: `make test` and `make mutation` run them, the fast tier leaves them out (it
     keeps every test function once and stays within its 20 s)."""
+    values = list(values)
     if fast not in values:
         raise ValueError(f"fast_tier_runs: {fast!r} is not among {values!r}")
     return [v if v == fast else pytest.param(v, marks=pytest.mark.extended) for v in values]

@@ -29,6 +29,8 @@ def _split():
     return L[:500], pose[:500], L[500:700], pose[500:700], L[700:], pose[700:]
 
 
+# Fits (~0.3 s): in make test.
+@pytest.mark.extended
 def test_rbf_learns_the_smooth_map_and_tunes_on_validation():
     L, P, Lv, Pv, Lt, Pt = _split()
     model, info = bl.fit_rbf(L, P, Lv, Pv, subset=400, gammas=[0.01, 1000.0], alphas=[1e-6],
@@ -43,6 +45,8 @@ def test_rbf_learns_the_smooth_map_and_tunes_on_validation():
     assert model.predict(Lt[0]).shape == (1, 6)
 
 
+# Fits (~0.2 s): in make test.
+@pytest.mark.extended
 def test_mlp_fits_and_reports_its_choice():
     L, P, Lv, Pv, Lt, Pt = _split()
     model, info = bl.fit_mlp(L, P, Lv, Pv, hidden=[[16]], alphas=[1e-4, 1e-2], max_iter=60,

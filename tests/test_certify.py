@@ -563,3 +563,42 @@ def test_certify_many_passes_spread_on_to_every_query():
     assert all(c.unique_position is not None for c in with_spread if c.solved)
     assert any(c.solved for c in with_spread)
     assert [c.unique_position for c in certifier.certify_many(lengths)] == [None, None]
+
+
+# ------------------------------------------------ round 10 (fresh planted bugs, 2026-12-22)
+# The top-heavy robot's lengths on which a 6-node budget stops the tree with regions open.
+_BUDGET_LENGTHS = [0.475996, 0.4676795, 0.48013579, 0.49323761]
+
+
+@pytest.mark.parametrize("max_nodes", [pytest.param(2, marks=pytest.mark.extended), 6,
+                                       pytest.param(12, marks=pytest.mark.extended)])
+def test_a_budget_stopped_bound_is_the_smallest_bound_of_the_open_regions(monkeypatch,
+                                                                          max_nodes):
+    """When the node budget stops the tree, the region just taken off the heap (the one of
+    smallest bound, best first) is still open: the certificate's lower bound is its bound,
+    not that of the next region."""
+    popped: list[float] = []
+    real_pop = cm.heapq.heappop
+
+    def recording_pop(heap):
+        item = real_pop(heap)
+        popped.append(item[0])
+        return item
+
+    monkeypatch.setattr(cm.heapq, "heappop", recording_pop)
+    cert = cm.Certifier(top_heavy_robot(), cm.CertifyParams(max_nodes=max_nodes)).certify(
+        np.array(_BUDGET_LENGTHS), spread=False)
+    assert cert.status == "uncertified" and cert.reason == f"node budget ({max_nodes}) spent"
+    assert cert.lower_bound == popped[-1]
+    assert cert.lower_bound <= cert.upper_bound
+
+
+@pytest.mark.parametrize("lengths", [[0.0, 0.1, 0.1, 0.1], [0.1, 0.1, 0.1, -0.1],
+                                     [0.1, 0.1, np.nan, 0.1], [0.1, 0.1, 0.1, np.inf]])
+def test_the_certifier_method_refuses_lengths_that_are_not_positive(lengths):
+    """``Certifier.certify`` refuses as :func:`certify` does (its fast path included): a
+    cable of zero length is not a length set to certify infeasible."""
+    with pytest.raises(ValueError, match="lengths"):
+        cm.Certifier(paper_robot()).certify(np.array(lengths))
+    with pytest.raises(ValueError, match="lengths"):
+        cm.certify(paper_robot(), np.array(lengths))

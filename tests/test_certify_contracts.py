@@ -39,7 +39,7 @@ def test_params_accept_any_small_positive_tolerance(name):
     assert getattr(cm.CertifyParams(**{name: 1e-300}), name) == 1e-300
 
 
-@pytest.mark.parametrize("value", [0, -3, True, False])
+@pytest.mark.parametrize("value", [0, -3, True, False, 1.5, 2.0, float("nan")])
 def test_params_refuse_a_node_budget_below_one(value):
     with pytest.raises(ValueError) as err:
         cm.CertifyParams(max_nodes=value)

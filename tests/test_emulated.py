@@ -13,7 +13,7 @@ from cablefk.control.loop import ControlParams, track, zero_angle_lengths
 from cablefk.control.path import Helix
 from cablefk.control.plant import MujocoPlant
 
-from .conftest import paper_robot
+from .conftest import fast_tier_runs, paper_robot
 
 PARAMS = ControlParams(rate=125.0, hold=0.5, settle_time=0.5)
 SHORT = Helix(t_end=1.0, duration=2.0, offset=(0.0, 0.0, 0.10))
@@ -42,6 +42,8 @@ def test_mujoco_plant_rests_at_the_settled_equilibrium():
     assert plant.failure() is None
 
 
+# A whole helix (~0.4 s): in make test.
+@pytest.mark.extended
 def test_open_loop_point_mass_follows_the_helix_quasi_statically():
     robot = paper_robot()
     robot = robot.replace(attachments=np.zeros_like(robot.attachments))
@@ -58,6 +60,8 @@ def test_open_loop_point_mass_follows_the_helix_quasi_statically():
     assert errors[1][-1] < 1e-5
 
 
+# MuJoCo runs (~0.2 s): in make test.
+@pytest.mark.extended
 def test_larger_end_effector_gives_larger_open_loop_error_in_mujoco():
     base = paper_robot()
     helix = Helix(t_end=2.5, duration=4.0, offset=(0.0, 0.0, 0.10))
@@ -86,7 +90,7 @@ def test_zero_imperfections_reproduce_the_nominal_plant():
     pd.testing.assert_frame_equal(nominal.frame, emulated.frame, check_exact=True)
 
 
-@pytest.mark.parametrize("name", IMPERFECTIONS)
+@pytest.mark.parametrize("name", fast_tier_runs("cable_axial_stiffness", IMPERFECTIONS))
 def test_each_imperfection_changes_the_run_and_stays_stable(name):
     robot = paper_robot()
     imp = FULL.only(name)
@@ -117,6 +121,8 @@ def trilaterate(robot):
     return lambda lengths: np.r_[position(lengths), 0.0, 0.0, 0.0]
 
 
+# A tracking run (~0.2 s): in make test.
+@pytest.mark.extended
 def test_all_imperfections_together_stay_stable():
     robot = paper_robot()
     result = track(robot, EmulatedPlant(robot, FULL), SHORT, PARAMS, feedback="true")

@@ -223,7 +223,10 @@ def test_trap_queries_reach_the_lower_minimum_on_both_paths():
     assert np.mean(c["pose"][:, 2] < high[:, 2] - 1e-9) > 0.5
 
 
-@pytest.mark.parametrize("name", ROBOTS_FAST_UNEVEN)
+# ~1 s a robot (near-infeasible queries fall back to the numpy covering proof): every robot
+# in make test; the fast tier compares the paths in the tests around this one.
+@pytest.mark.extended
+@pytest.mark.parametrize("name", sorted(ROBOTS))
 def test_random_queries_agree_seeded_subset(name):
     robot = ROBOTS[name]()
     L, est = random_queries(robot, 200, seed=2400 + sorted(ROBOTS).index(name), tight=4)

@@ -39,6 +39,8 @@ def test_model_posed_rendered_or_drawn():
     assert isinstance(model, mujoco.MjModel)
 
 
+# Settles and draws (~0.5 s): in make test.
+@pytest.mark.extended
 def test_shell_figures_draw_one_shell_and_the_intersection():
     from cablefk.physics import shells, statics
     from cablefk.report import shell_figures
@@ -63,6 +65,8 @@ def test_shell_figures_draw_one_shell_and_the_intersection():
     plots.close(fig)
 
 
+# Draws four axes (~0.3 s): in make test.
+@pytest.mark.extended
 def test_tick_helpers_label_mm_sparse_3d_and_log_axes():
     assert plots.mm_ticks()(0.025, 0) == "25" and plots.mm_ticks()(-0.06, 0) == "\u221260"
     fig = plots.plt.figure()

@@ -42,6 +42,8 @@ def test_a_legend_over_a_line_is_found(figure):
     assert any("legend ['quartic'] covers data" in p for p in layout.problems(fig))
 
 
+# Draws (~0.2 s): in make test.
+@pytest.mark.extended
 def test_a_legend_over_markers_and_bars_is_found():
     fig, (a, b) = plt.subplots(1, 2, figsize=(6, 2.5))
     a.scatter(np.linspace(0, 1, 20), np.linspace(0, 1, 20), label="points")
@@ -69,12 +71,16 @@ def test_a_text_placed_outside_is_found(figure):
     assert any("'far out' leaves the canvas" in p for p in layout.problems(fig))
 
 
+# Draws (~0.2 s): in make test.
+@pytest.mark.extended
 def test_overlapping_tick_labels_are_found(figure):
     fig, ax = figure
     ax.set_xticks(np.linspace(0, 1, 30))
     assert any("x tick labels" in p and "overlap" in p for p in layout.problems(fig))
 
 
+# A 3-D figure drawn (~0.25 s): in make test.
+@pytest.mark.extended
 def test_3d_tick_labels_are_checked():
     fig = plt.figure(figsize=(3, 3))
     ax = fig.add_subplot(projection="3d")

@@ -110,6 +110,8 @@ def test_fk_model_predicts_shapes_and_single_equals_batch():
         np.testing.assert_allclose(single, batch, rtol=1e-12, atol=1e-15)
 
 
+# Two fits (~0.15 s): in make test.
+@pytest.mark.extended
 def test_trilateration_features_beat_raw_lengths():
     robot, L, pose = synthetic_dataset(3000)
     Lt, Pt = L[2000:], pose[2000:]

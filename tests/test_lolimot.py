@@ -9,9 +9,6 @@ import warnings
 
 import numpy as np
 import pytest
-from sklearn.base import clone, is_regressor
-from sklearn.exceptions import NotFittedError
-from sklearn.utils.estimator_checks import parametrize_with_checks
 
 from cablefk.learn.lolimot import FusedLoLiMoT, LoLiMoTRegressor
 
@@ -193,7 +190,13 @@ def test_growth_stops_when_no_split_is_admissible():
     assert len(model.history_["train_rmse"]) == model.n_neurons_
 
 
+# Tests that use scikit-learn import it themselves: at collection its import (~1 s) would hold
+# up every test worker before the first test starts.
+
+
 def test_clone_and_params():
+    from sklearn.base import clone
+
     model = LoLiMoTRegressor(n_neurons=7, k_sigma=0.25)
     copy = clone(model)
     assert copy.get_params() == {"n_neurons": 7, "k_sigma": 0.25, "min_samples_leaf": None,
@@ -214,6 +217,8 @@ def test_bad_parameters_name_the_parameter(kwargs, word):
 
 
 def test_bad_input_gives_a_clear_error():
+    from sklearn.exceptions import NotFittedError
+
     X, y = _sum2d(200)
     with pytest.raises(NotFittedError):
         LoLiMoTRegressor().predict(X)
@@ -238,19 +243,22 @@ def test_bad_input_gives_a_clear_error():
         LoLiMoTRegressor.from_dict(json.loads('{"format": "other"}'))
 
 
-# scikit-learn warns that the estimator does not inherit from its BaseEstimator: by design
-# (cablefk.learn.estimator), and this suite is what shows that the protocol is complete.
-with warnings.catch_warnings():
-    warnings.filterwarnings("ignore", message="Estimator LoLiMoTRegressor does not inherit")
-    _ESTIMATOR_CHECKS = parametrize_with_checks([LoLiMoTRegressor(n_neurons=4)])
+def test_sklearn_estimator_checks():
+    """scikit-learn's estimator checks, every one (``check_estimator`` raises naming the first
+    that fails). It warns that the estimator does not inherit from its BaseEstimator: by design
+    (cablefk.learn.estimator), and this suite is what shows that the protocol is complete."""
+    from sklearn.utils.estimator_checks import check_estimator
 
-
-@_ESTIMATOR_CHECKS
-def test_sklearn_estimator_checks(estimator, check):
-    check(estimator)
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message="Estimator LoLiMoTRegressor does not inherit")
+        results = check_estimator(LoLiMoTRegressor(n_neurons=4), on_fail="raise",
+                                  on_skip=None)
+    assert len(results) > 20  # the checks ran (1.9.1 runs ~40 for a regressor)
 
 
 def test_scikit_learn_sees_a_regressor_and_clones_it():
+    from sklearn.base import clone, is_regressor
+
     model = LoLiMoTRegressor(n_neurons=3, k_sigma=0.5)
     assert is_regressor(model)
     copy = clone(model)

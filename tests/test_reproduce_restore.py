@@ -48,6 +48,8 @@ def deleted(repo: Path) -> list[str]:
     return out.split()
 
 
+# Runs make (~0.15 s): in make test; the fast tier has the interrupted run.
+@pytest.mark.extended
 def test_a_failed_run_puts_back_what_it_removed(tmp_path):
     repo, bin_dir = clone(tmp_path, "exit 1")
     proc = subprocess.run(["make", "-C", str(repo), "reproduce", f"BIN={bin_dir}", "STAMP="],

@@ -29,9 +29,10 @@ def test_shard_sweeps_is_numpys_even_partition(n_sweeps, count):
     assert [g.tolist() for g in got] == [e.tolist() for e in expect]
 
 
-# The largest case (~0.6 s) in make test only: (1301, 1001) has the same uneven split.
-@pytest.mark.parametrize("n_sweeps, count", [(1, 1), (27, 8), (1301, 1001),
-                                            pytest.param(5000, 1234, marks=pytest.mark.extended)])
+# The large cases (~0.5 s each) in make test: (27, 8) splits sweeps unevenly too.
+@pytest.mark.parametrize("n_sweeps, count", [
+    (1, 1), (27, 8), pytest.param(1301, 1001, marks=pytest.mark.extended),
+    pytest.param(5000, 1234, marks=pytest.mark.extended)])
 def test_any_shard_count_merges(n_sweeps, count):
     shards.check_shards(in_memory(n_sweeps, count), DIGEST, n_sweeps, 2)
 

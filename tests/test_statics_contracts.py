@@ -106,3 +106,28 @@ def test_start_angles_lie_within_the_start_range_and_the_angle_bound(start_angle
     angles = np.abs(poses[1:, 3:])
     assert angles.max() <= lim
     assert angles.max() > 0.8 * lim  # the range is used, not a narrower one
+
+
+@pytest.mark.parametrize("maxiter", [1, 15, 100])
+def test_a_run_stopped_by_its_iteration_limit_is_not_a_converged_start(monkeypatch, maxiter):
+    """``n_converged`` counts the starts that ended in a feasible local minimum: an SLSQP run
+    that stopped at ``maxiter`` is not one, even where its last point is feasible (a deep
+    pose, 30 cm below the anchors' plane, whose SLSQP runs need more than 15 iterations)."""
+    runs = []
+    real = statics.minimize
+
+    def recording(*args, **kwargs):
+        res = real(*args, **kwargs)
+        runs.append(bool(res.success))
+        return res
+
+    monkeypatch.setattr(statics, "minimize", recording)
+    robot = paper_robot()
+    lengths = robot.ik(np.array([[0.02, -0.01, -0.3, 0.05, -0.03, 0.02]]))[0]
+    eq = statics.lowest_equilibrium(robot, lengths, starts=8, seed=0,
+                                    params=statics.StaticsParams(maxiter=maxiter))
+    assert len(runs) >= 8
+    assert eq.n_converged <= sum(runs)
+    assert (eq.status == "optimal") == (eq.n_converged > 0)
+    if maxiter == 100:
+        assert eq.n_converged > 0  # not vacuous: with iterations enough, starts converge

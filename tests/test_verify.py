@@ -195,6 +195,8 @@ def test_partial_rebuild_compares_only_the_named_file(trees, spec):
     assert statuses(results) == {"figures/f.png": "reproduced"}
 
 
+# The command line against git (~0.15 s): in make test.
+@pytest.mark.extended
 def test_cli_against_git_head_and_a_folder(tmp_path):
     repo = tmp_path / "repo"
     write_tree(repo, {"reports/t.csv": base()}, {"figures/f.png": b"\x89PNG\n\x00binary"})

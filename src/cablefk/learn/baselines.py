@@ -9,6 +9,9 @@
 - :func:`eq5_on_subset`: the eq. 5 multi-start on a random subset of test rows.
 
 All models map cable lengths ``(m, n)`` in m to poses ``(m, 6)`` in m and rad.
+
+scikit-learn is imported by the two fits that use it, not with this module (its import costs
+~1 s: the timing helpers and ``eq5_on_subset`` do not need it).
 """
 
 from __future__ import annotations
@@ -20,11 +23,6 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from sklearn.exceptions import ConvergenceWarning
-from sklearn.kernel_ridge import KernelRidge
-from sklearn.neural_network import MLPRegressor
-from sklearn.pipeline import make_pipeline
-from sklearn.preprocessing import StandardScaler
 
 FloatArray = NDArray[np.float64]
 
@@ -84,8 +82,11 @@ def fit_mlp(L: ArrayLike, poses: ArrayLike, L_val: ArrayLike, poses_val: ArrayLi
     """
     grid = [{"hidden": tuple(int(h) for h in hs), "alpha": float(a)}
             for hs in hidden for a in alphas]
-
     arrays = _arrays(L, poses, L_val, poses_val)
+    from sklearn.exceptions import ConvergenceWarning
+    from sklearn.neural_network import MLPRegressor
+    from sklearn.pipeline import make_pipeline
+    from sklearn.preprocessing import StandardScaler
 
     def make(s: dict) -> Any:
         return make_pipeline(StandardScaler(), MLPRegressor(
@@ -110,6 +111,9 @@ def fit_rbf(L: ArrayLike, poses: ArrayLike, L_val: ArrayLike, poses_val: ArrayLi
     ``subset^3`` to fit and ``subset`` per query.
     """
     X, Y, Xv, Yv = _arrays(L, poses, L_val, poses_val)
+    from sklearn.kernel_ridge import KernelRidge
+    from sklearn.pipeline import make_pipeline
+    from sklearn.preprocessing import StandardScaler
     pick = np.sort(rng.choice(len(X), size=min(int(subset), len(X)), replace=False))
     grid = [{"gamma": float(g), "alpha": float(a)} for g in gammas for a in alphas]
 

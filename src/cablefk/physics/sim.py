@@ -67,6 +67,7 @@ import mujoco
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from cablefk.model.counts import is_positive_count
 from cablefk.model.robot import Robot, angles_from_rotation, rotation
 from cablefk.physics.balls import default_start, lowest_point_in_balls
 from cablefk.physics.kkt import RESIDUAL_LENGTH, refine, residual, swing_frequencies
@@ -158,8 +159,9 @@ class SimParams:
             if not (isinstance(value, int | float) and math.isfinite(value) and value >= 0):
                 raise ValueError(f"sim.{name}: must be a non-negative number, got {value!r}")
         for name in ("check_every", "max_steps"):
-            if int(getattr(self, name)) < 1:
-                raise ValueError(f"sim.{name}: must be a positive integer")
+            value = getattr(self, name)
+            if not is_positive_count(value):
+                raise ValueError(f"sim.{name}: must be a positive integer, got {value!r}")
         if self.tendon_timeconst < 2 * self.timestep:
             raise ValueError(
                 f"sim.tendon_timeconst: {self.tendon_timeconst} s is below 2 x sim.timestep "
