@@ -12,6 +12,7 @@ from cablefk.model.counts import is_positive_count
 from cablefk.physics.certify import CertifyParams
 from cablefk.physics.sim import SimParams
 from cablefk.physics.statics import StaticsParams
+from cablefk.physics.uniqueness import UniquenessSettings
 
 BAD = [0, -1, 1.5, 2.0, float("nan"), True, np.bool_(True), "3", None]
 
@@ -40,3 +41,15 @@ def test_each_count_refuses_what_is_not_a_positive_integer(cls, section, name, v
 def test_numpy_integers_are_accepted_as_counts():
     assert StaticsParams(starts=np.int64(4)).starts == 4
     assert DatasetParams(shards=np.int32(2), n_train=1, n_test=1).shards == 2
+
+
+@pytest.mark.parametrize("kwargs", [{"starts": 2.5}, {"starts": True}, {"starts": 0},
+                                    {"releases": 1.5}, {"releases": -1}, {"releases": False}])
+def test_the_uniqueness_study_counts_refuse_what_is_not_a_count(kwargs):
+    with pytest.raises(ValueError, match="uniqueness.starts must be an integer >= 1"):
+        UniquenessSettings(**kwargs)
+
+
+def test_the_uniqueness_study_counts_accept_their_bounds():
+    s = UniquenessSettings(starts=np.int64(1), releases=0)
+    assert (s.starts, s.releases) == (1, 0)

@@ -18,6 +18,7 @@ import numpy as np
 import pandas as pd
 from numpy.typing import ArrayLike, NDArray
 
+from cablefk.model.counts import is_count
 from cablefk.model.robot import Robot, rotation
 from cablefk.physics import statics
 
@@ -92,8 +93,10 @@ class UniquenessSettings:
     match_margin: float = 2.0
 
     def __post_init__(self) -> None:
-        if self.starts < 1 or self.releases < 0:
-            raise ValueError("uniqueness.starts must be >= 1 and uniqueness.releases >= 0")
+        if not is_count(self.starts, 1) or not is_count(self.releases, 0):
+            raise ValueError(f"uniqueness.starts must be an integer >= 1 and uniqueness.releases "
+                             f"an integer >= 0, got starts={self.starts!r}, "
+                             f"releases={self.releases!r}")
         if not self.match_tol > 0:
             raise ValueError("uniqueness.match_tol_m: must be positive")
         if not self.match_margin > 1:
