@@ -208,7 +208,9 @@ def test_point_mass_equilibrium_same_from_any_start():
     assert res.n_converged == 6 and res.n_local_minima == 1
 
 
-@pytest.mark.parametrize("make", [paper_robot, three_cable_robot, uneven_robot])
+@pytest.mark.parametrize("make", [pytest.param(paper_robot, marks=pytest.mark.extended),
+                                  pytest.param(three_cable_robot, marks=pytest.mark.extended),
+                                  uneven_robot])
 @settings(max_examples=6, deadline=None)
 @given(pose=st.tuples(st.floats(-0.05, 0.05), st.floats(-0.05, 0.05), st.floats(0.0, 0.12),
                       *[st.floats(-0.5, 0.5)] * 3))

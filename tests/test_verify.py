@@ -344,10 +344,22 @@ def test_relative_tolerance_is_asymmetric_in_ours_and_committed(spec, ours, comm
 
 
 @given(n=st.integers(1, 6), data=st.data())
-@settings(max_examples=20, deadline=None)
+@settings(max_examples=6, deadline=None)
 def test_key_rows_extra_missing_or_duplicated_fail(spec, n, data):
     """Rows are matched by key: a row added, dropped or duplicated (in either table, with
     equal or other values) must each be a difference."""
+    _key_rows_fail(spec, n, data)
+
+
+# The same property on more examples (~0.5 s): in make test.
+@pytest.mark.extended
+@given(n=st.integers(1, 6), data=st.data())
+@settings(max_examples=20, deadline=None)
+def test_key_rows_extra_missing_or_duplicated_fail_more_examples(spec, n, data):
+    _key_rows_fail(spec, n, data)
+
+
+def _key_rows_fail(spec, n, data) -> None:
     values = data.draw(st.lists(_finite, min_size=n, max_size=n))
     committed = table(case=[f"r{i}" for i in range(n)], v=values)
     kspec = _keyed_spec(spec)
