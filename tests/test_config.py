@@ -109,13 +109,20 @@ def leaves(value, path=()):
     return [(path, value)]
 
 
-def with_value(cfg: dict, path: tuple, value) -> dict:
+def with_values(cfg: dict, paths: list[tuple], value_of) -> dict:
+    """``cfg`` with the value at each of ``paths`` replaced by ``value_of(old value)``."""
     out = copy.deepcopy(cfg)
-    node = out
-    for key in path[:-1]:
-        node = node[key]
-    node[path[-1]] = value
+    for path in paths:
+        node = out
+        for key in path[:-1]:
+            node = node[key]
+        node[path[-1]] = value_of(node[path[-1]])
     return out
+
+
+def with_value(cfg: dict, path: tuple, value) -> dict:
+    """``cfg`` with ``value`` at ``path``."""
+    return with_values(cfg, [path], lambda _: value)
 
 
 REPO_LEAVES = leaves(load_repo_config())
@@ -135,17 +142,6 @@ def schema_at(path: tuple) -> dict:
 
 INTEGERS = [p for p in NUMBERS if p[:2] != ("statics", "clarabel")
             and "integer" in str(schema_at(p).get("type"))]
-
-
-def with_values(cfg: dict, paths: list[tuple], value_of) -> dict:
-    """``cfg`` with the value at each of ``paths`` replaced by ``value_of(old value)``."""
-    out = copy.deepcopy(cfg)
-    for path in paths:
-        node = out
-        for key in path[:-1]:
-            node = node[key]
-        node[path[-1]] = value_of(node[path[-1]])
-    return out
 
 
 def test_every_number_refuses_nan_naming_its_key():

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from cablefk.data.shards import DatasetParams
-from cablefk.model.counts import is_positive_count
+from cablefk.model.counts import is_count
 from cablefk.physics.certify import CertifyParams
 from cablefk.physics.sim import SimParams
 from cablefk.physics.statics import StaticsParams
@@ -19,12 +19,12 @@ BAD = [0, -1, 1.5, 2.0, float("nan"), True, np.bool_(True), "3", None]
 
 @pytest.mark.parametrize("value", [1, 7, np.int64(3), np.uint8(2)])
 def test_a_positive_integer_is_a_count(value):
-    assert is_positive_count(value)
+    assert is_count(value, 1)
 
 
 @pytest.mark.parametrize("value", BAD)
 def test_anything_else_is_not_a_count(value):
-    assert not is_positive_count(value)
+    assert not is_count(value, 1)
 
 
 @pytest.mark.parametrize("cls, section, name", [

@@ -12,6 +12,9 @@ import pytest
 
 from cablefk.learn.lolimot import FusedLoLiMoT, LoLiMoTRegressor
 
+# Tests that use scikit-learn import it themselves: at collection its import (~1 s) would hold
+# up every test worker before the first test starts.
+
 
 def _rng(seed: int = 0) -> np.random.Generator:
     return np.random.default_rng(seed)
@@ -190,10 +193,6 @@ def test_growth_stops_when_no_split_is_admissible():
     assert len(model.history_["train_rmse"]) == model.n_neurons_
 
 
-# Tests that use scikit-learn import it themselves: at collection its import (~1 s) would hold
-# up every test worker before the first test starts.
-
-
 def test_clone_and_params():
     from sklearn.base import clone
 
@@ -253,7 +252,7 @@ def test_sklearn_estimator_checks():
         warnings.filterwarnings("ignore", message="Estimator LoLiMoTRegressor does not inherit")
         results = check_estimator(LoLiMoTRegressor(n_neurons=4), on_fail="raise",
                                   on_skip=None)
-    assert len(results) > 20  # the checks ran (1.9.1 runs ~40 for a regressor)
+    assert len(results) > 20  # the checks ran (52 in scikit-learn 1.9.1)
 
 
 def test_scikit_learn_sees_a_regressor_and_clones_it():

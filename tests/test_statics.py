@@ -18,7 +18,7 @@ from hypothesis import strategies as st
 from cablefk.model.robot import Robot, rotation
 from cablefk.physics import statics
 
-from .conftest import paper_robot, three_cable_robot, uneven_robot
+from .conftest import fast_tier_runs, paper_robot, three_cable_robot, uneven_robot
 
 DATA = Path(__file__).parent / "data"
 BACKENDS = ["cvxpy", "clarabel"]
@@ -208,9 +208,8 @@ def test_point_mass_equilibrium_same_from_any_start():
     assert res.n_converged == 6 and res.n_local_minima == 1
 
 
-@pytest.mark.parametrize("make", [pytest.param(paper_robot, marks=pytest.mark.extended),
-                                  pytest.param(three_cable_robot, marks=pytest.mark.extended),
-                                  uneven_robot])
+@pytest.mark.parametrize("make", fast_tier_runs(uneven_robot,
+                                                [paper_robot, three_cable_robot, uneven_robot]))
 @settings(max_examples=6, deadline=None)
 @given(pose=st.tuples(st.floats(-0.05, 0.05), st.floats(-0.05, 0.05), st.floats(0.0, 0.12),
                       *[st.floats(-0.5, 0.5)] * 3))

@@ -32,7 +32,7 @@ from numpy.typing import NDArray
 from cablefk import files, streams
 from cablefk.data.dataset import POSE_COLUMNS, columns, kept_mask
 from cablefk.data.sweeps import SweepParams, sweep_lengths
-from cablefk.model.counts import is_positive_count
+from cablefk.model.counts import is_count
 from cablefk.model.robot import Robot
 from cablefk.physics.sim import Settler, SettleResult, SimParams
 
@@ -51,7 +51,7 @@ class DatasetParams:
     def __post_init__(self) -> None:
         for name in ("shards", "n_train", "n_test", "max_samples"):
             value = getattr(self, name)
-            if not is_positive_count(value):
+            if not is_count(value, 1):
                 raise ValueError(f"dataset.{name}: must be a positive integer, got {value!r}")
         far, share = self.reach_far_m, self.reach_max_share
         if isinstance(far, bool) or not isinstance(far, int | float) or not far > 0 or \

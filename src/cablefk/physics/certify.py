@@ -55,7 +55,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy import sparse
 
-from cablefk.model.counts import is_positive_count
+from cablefk.model.counts import is_count
 from cablefk.model.robot import Robot, check_lengths
 from cablefk.physics.balls import outer_radii
 from cablefk.physics.equilibrium import Certificate
@@ -110,7 +110,7 @@ class CertifyParams:
             value = getattr(self, name)
             if isinstance(value, bool) or not float(value) > 0 or not np.isfinite(value):
                 raise ValueError(f"certify.{name}: must be a positive number, got {value!r}")
-        if not is_positive_count(self.max_nodes):
+        if not is_count(self.max_nodes, 1):
             raise ValueError(f"certify.max_nodes: must be a positive integer, got "
                              f"{self.max_nodes!r}")
 

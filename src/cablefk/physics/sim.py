@@ -67,7 +67,7 @@ import mujoco
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from cablefk.model.counts import is_positive_count
+from cablefk.model.counts import is_count
 from cablefk.model.robot import Robot, angles_from_rotation, rotation
 from cablefk.physics.balls import default_start, lowest_point_in_balls
 from cablefk.physics.kkt import RESIDUAL_LENGTH, refine, residual, swing_frequencies
@@ -160,7 +160,7 @@ class SimParams:
                 raise ValueError(f"sim.{name}: must be a non-negative number, got {value!r}")
         for name in ("check_every", "max_steps"):
             value = getattr(self, name)
-            if not is_positive_count(value):
+            if not is_count(value, 1):
                 raise ValueError(f"sim.{name}: must be a positive integer, got {value!r}")
         if self.tendon_timeconst < 2 * self.timestep:
             raise ValueError(

@@ -40,7 +40,7 @@ import scipy.sparse as sp
 from numpy.typing import ArrayLike, NDArray
 from scipy.optimize import minimize, nnls
 
-from cablefk.model.counts import is_positive_count
+from cablefk.model.counts import is_count
 from cablefk.model.robot import Robot, angles_from_rotation, rotation
 from cablefk.physics.balls import outer_radii
 
@@ -96,7 +96,7 @@ class StaticsParams:
     def __post_init__(self) -> None:
         for name in ("starts", "maxiter", "batch_size"):
             value = getattr(self, name)
-            if not is_positive_count(value):
+            if not is_count(value, 1):
                 raise ValueError(f"statics.{name}: must be a positive integer, got {value!r}")
         for name in ("ftol", "feasibility_tol", "taut_tol", "minima_tol", "minima_height_tol"):
             if not float(getattr(self, name)) > 0:
